@@ -1,0 +1,24 @@
+"""heli_cosim: closed-loop runner for HeliController.fmu + HeliPlant.fmu over fmpy's low-level API."""
+
+from .cosim import run_cosim
+from .fmus import (
+    MissingVariablesError,
+    ParameterError,
+    RunnerError,
+    build_connections,
+    parse_set,
+    prepare,
+)
+from .modelexchange import run_model_exchange
+
+__all__ = [
+    "run_cosim",
+    "run_model_exchange",
+    "prepare",
+    "build_connections",
+    "parse_set",
+    "RunnerError",
+    "MissingVariablesError",
+    "ParameterError",
+]
+__version__ = "0.1.0"

@@ -1,0 +1,156 @@
+"""heli-cosim: run HeliController.fmu + a plant FMU in closed loop."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import time
+import warnings
+
+from .fmus import RunnerError, load_side, prepare, value_with_overrides
+from .modelexchange import METHODS
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="heli-cosim",
+        description="Closed-loop simulation of HeliController.fmu and a plant FMU (FMI 2.0) "
+        "over fmpy's low-level API, connected by variable name.",
+    )
+    p.add_argument("--controller", default="dist/HeliController.fmu", help="controller FMU (default: %(default)s)")
+    p.add_argument("--plant", default="dist/HeliPlant.fmu", help="plant FMU (default: %(default)s)")
+    p.add_argument(
+        "--interface",
+        choices=("co-simulation", "model-exchange"),
+        default="co-simulation",
+        help="FMI interface (default: %(default)s)",
+    )
+    p.add_argument("--start-time", type=float, default=None, help="default: the controller's DefaultExperiment, else 0")
+    p.add_argument(
+        "--stop-time", type=float, default=None, help="default: the controller's DefaultExperiment (60 s)"
+    )
+    p.add_argument(
+        "--step",
+        type=float,
+        default=None,
+        help="co-simulation communication step [s] (default: DefaultExperiment stepSize, else 0.001)",
+    )
+    p.add_argument("--output-interval", type=float, default=0.01, help="recording interval [s] (default: %(default)s)")
+    p.add_argument(
+        "--set",
+        dest="params",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="set a parameter (repeatable); prefix plant. or controller. to target one FMU "
+        "(an unprefixed name is set in every FMU that declares it)",
+    )
+    me = p.add_argument_group("model exchange")
+    me.add_argument("--method", choices=METHODS, default="RK45", help="scipy solver (default: %(default)s)")
+    me.add_argument("--rtol", type=float, default=1e-8, help="relative tolerance (default: %(default)s)")
+    me.add_argument("--atol", type=float, default=1e-8, help="absolute tolerance (default: %(default)s)")
+    me.add_argument("--max-step", type=float, default=math.inf, help="maximum solver step [s] (default: none)")
+    p.add_argument("--out", default="results", help="output directory (default: %(default)s/)")
+    p.add_argument("--no-plots", action="store_true", help="do not write PNG figures")
+    p.add_argument("--quiet", action="store_true", help="print errors only")
+    p.add_argument("--fmi-logging", action="store_true", help="instantiate the FMUs with loggingOn=true")
+    return p
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    say = (lambda *a, **k: None) if args.quiet else print
+
+    def warn(message, category, filename, lineno, file=None, line=None):
+        print(f"warning: {message}", file=sys.stderr)
+
+    warnings.showwarning = warn
+    try:
+        return _run(args, say)
+    except RunnerError as e:
+        print(f"heli-cosim: error: {e}", file=sys.stderr)
+        return e.exit_code
+    except KeyboardInterrupt:
+        print("heli-cosim: interrupted", file=sys.stderr)
+        return 130
+
+
+def _run(args, say) -> int:
+    from .cosim import experiment_times, run_cosim
+    from .modelexchange import run_model_exchange
+    from .summary import summarize, to_markdown, write_csv, write_summary
+
+    controller = load_side(args.controller, "controller")
+    plant = load_side(args.plant, "plant")
+    setup = prepare(controller, plant, args.params)
+    say(f"controller: {args.controller} ({controller.md.modelName})")
+    say(f"plant:      {args.plant} ({plant.md.modelName})")
+    say(setup.connections.report())
+    for note in setup.notes:
+        say(f"note: {note}")
+    for a in setup.assignments:
+        say(f"set {a.role}.{a.var.name} = {a.value}")
+
+    start, stop, step = experiment_times(setup, args.start_time, args.stop_time, args.step)
+    progress = not args.quiet
+    stats: dict = {}
+    t_wall = time.perf_counter()
+    if args.interface == "co-simulation":
+        say(f"co-simulation {start:g}..{stop:g} s, step {step:g} s, output every {args.output_interval:g} s")
+        names, data = run_cosim(
+            None, None, stop, step, args.output_interval, start_time=start, progress=progress,
+            setup=setup, logging_on=args.fmi_logging,
+        )
+        meta = {"interface": "co-simulation", "step": step}
+    else:
+        say(
+            f"model exchange {start:g}..{stop:g} s, {args.method} rtol {args.rtol:g} atol {args.atol:g}"
+            f"{'' if math.isinf(args.max_step) else f' max_step {args.max_step:g}'}"
+            f", output every {args.output_interval:g} s"
+        )
+        names, data = run_model_exchange(
+            None, None, stop, args.output_interval, rtol=args.rtol, atol=args.atol, method=args.method,
+            max_step=args.max_step, start_time=start, progress=progress, setup=setup,
+            logging_on=args.fmi_logging, stats=stats,
+        )
+        meta = {
+            "interface": "model-exchange",
+            "method": args.method,
+            "rtol": args.rtol,
+            "atol": args.atol,
+            "max_step": None if math.isinf(args.max_step) else args.max_step,
+            "solver_steps": stats.get("steps"),
+            "rhs_evaluations": stats.get("rhs_evaluations"),
+            "events_at": [round(t, 9) for t in stats.get("events", [])],
+        }
+    wall = time.perf_counter() - t_wall
+    meta.update(
+        controller=args.controller,
+        plant=args.plant,
+        parameters=[f"{a.role}.{a.var.name}={a.value}" for a in setup.assignments],
+    )
+
+    kappa = {
+        a: value_with_overrides(controller, f"kappa_f_{a}", setup.assignments) for a in ("x", "y", "z")
+    }
+    kappa = {a: k for a, k in kappa.items() if k is not None} or None
+    os.makedirs(args.out, exist_ok=True)
+    csv_path = os.path.join(args.out, "closed_loop.csv")
+    write_csv(names, data, csv_path)
+    summary = summarize(names, data, wall_time=wall, kappa_f=kappa, meta=meta)
+    write_summary(summary, args.out)
+    written = [csv_path, os.path.join(args.out, "summary.json"), os.path.join(args.out, "summary.md")]
+    if not args.no_plots:
+        from .plots import make_plots, units_of
+
+        written += make_plots(names, data, args.out, kappa_f=kappa, units=units_of(controller, plant))
+    say("")
+    say(to_markdown(summary))
+    say("wrote " + ", ".join(written))
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,178 @@
+"""Co-Simulation closed loop with a fixed communication step.
+
+Per communication point t_k = start + k*step:
+plant outputs(t_k) -> controller inputs -> controller outputs(t_k) -> plant inputs,
+then doStep(controller), doStep(plant) from t_k to t_{k+1}.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from .fmus import (
+    Coupling,
+    Instance,
+    Recorder,
+    RunnerError,
+    Setup,
+    apply_assignments,
+    default_experiment,
+    prepare,
+)
+from .progress import Progress
+
+
+@dataclass
+class TimeGrid:
+    """t_k = start + k*step for k = 0..n_steps (not accumulated); record every `every` steps."""
+
+    start: float
+    step: float
+    n_steps: int
+    every: int
+
+    @classmethod
+    def make(cls, start: float, stop: float, step: float, output_interval: float | None) -> "TimeGrid":
+        if not (step > 0 and np.isfinite(step)):
+            raise RunnerError(f"step must be > 0, got {step}")
+        if not stop > start:
+            raise RunnerError(f"stop time {stop} must be after start time {start}")
+        span = stop - start
+        n = int(round(span / step))
+        if n < 1:
+            raise RunnerError(f"step {step} is longer than the run ({span} s)")
+        if abs(n * step - span) > 1e-9 * max(1.0, abs(span)):
+            warnings.warn(
+                f"(stop-start)/step = {span / step:.6g} is not an integer: "
+                f"running {n} steps, ending at t = {start + n * step:.9g}"
+            )
+        if output_interval is None:
+            every = 1
+        else:
+            if not output_interval > 0:
+                raise RunnerError(f"output interval must be > 0, got {output_interval}")
+            every = max(1, int(round(output_interval / step)))
+            if abs(every * step - output_interval) > 1e-9 * max(1.0, output_interval):
+                warnings.warn(
+                    f"output interval {output_interval} is not a multiple of the step {step}: "
+                    f"recording every {every} steps ({every * step:.9g} s)"
+                )
+        return cls(start, step, n, every)
+
+    def t(self, k: int) -> float:
+        return self.start + k * self.step
+
+    @property
+    def stop(self) -> float:
+        return self.t(self.n_steps)
+
+    @property
+    def n_records(self) -> int:
+        return self.n_steps // self.every + 1
+
+
+def initialize(ctrl, plant, setup: Setup, start: float, stop: float, tolerance=None) -> Coupling:
+    """setupExperiment, parameters, initialization mode with one exchange, exit initialization."""
+    for fmu in (ctrl, plant):
+        fmu.setupExperiment(tolerance=tolerance, startTime=start, stopTime=stop)
+    apply_assignments(ctrl, [a for a in setup.assignments if a.role == "controller"])
+    apply_assignments(plant, [a for a in setup.assignments if a.role == "plant"])
+    coupling = Coupling(ctrl, plant, setup.controller, setup.plant, setup.connections)
+    ctrl.enterInitializationMode()
+    plant.enterInitializationMode()
+    # the controller initialises its filter/adaptive states from its inputs:
+    # give it the plant's initial outputs before leaving initialization mode
+    coupling.exchange()
+    ctrl.exitInitializationMode()
+    plant.exitInitializationMode()
+    return coupling
+
+
+def cosim_instances(
+    ctrl,
+    plant,
+    setup: Setup,
+    start: float,
+    stop: float,
+    step: float,
+    output_interval: float | None = None,
+    progress: Progress | None = None,
+) -> tuple[list[str], np.ndarray]:
+    """Run the CS loop on two instantiated slaves (fmpy FMU2Slave or duck-typed doubles)."""
+    grid = TimeGrid.make(start, stop, step, output_interval)
+    coupling = initialize(ctrl, plant, setup, start, grid.stop)
+    rec = Recorder(setup.names, grid.n_records)
+    exchange = coupling.exchange
+    every = grid.every
+    t0, h, n = grid.start, grid.step, grid.n_steps
+    tick = max(1, n // 200)
+    k = 0
+    t = t0
+    try:
+        for k in range(n):
+            t = t0 + k * h
+            yc, yp = exchange()
+            if k % every == 0:
+                rec.record(t, yc, yp)
+            dt = (t0 + (k + 1) * h) - t
+            ctrl.doStep(t, dt)
+            plant.doStep(t, dt)
+            if progress is not None and k % tick == 0:
+                progress.update(t)
+        t = grid.stop
+        yc, yp = exchange()
+        if n % every == 0:
+            rec.record(t, yc, yp)
+    except RunnerError:
+        raise
+    except Exception as e:
+        raise RunnerError(f"co-simulation failed at t = {t:.6g} s: {e}") from e
+    if progress is not None:
+        progress.update(grid.stop)
+    return rec.result()
+
+
+def run_cosim(
+    controller,
+    plant,
+    stop_time: float | None = None,
+    step: float | None = None,
+    output_interval: float | None = 0.01,
+    params=None,
+    start_time: float | None = None,
+    progress: bool = False,
+    setup: Setup | None = None,
+    logging_on: bool = False,
+) -> tuple[list[str], np.ndarray]:
+    """Closed loop in Co-Simulation.
+
+    controller, plant: paths of the FMUs (or ``Side`` objects); params: list of
+    ``NAME=VALUE`` strings (``plant.``/``controller.`` prefixes) or a dict.
+    stop_time/start_time/step default to the controller's DefaultExperiment
+    (else 60 s / 0 / 1 ms). Returns (column names, data array [n_rows, n_cols]).
+    """
+    if setup is None:
+        setup = prepare(controller, plant, params)
+    start, stop, step = experiment_times(setup, start_time, stop_time, step)
+    ci = Instance(setup.controller, "cs", logging_on)
+    pi = None
+    try:
+        pi = Instance(setup.plant, "cs", logging_on)
+        with Progress(start, stop, enabled=progress) as bar:
+            return cosim_instances(ci.fmu, pi.fmu, setup, start, stop, step, output_interval, bar)
+    finally:
+        if pi is not None:
+            pi.close(terminate=True)
+        ci.close(terminate=True)
+
+
+def experiment_times(setup: Setup, start_time=None, stop_time=None, step=None):
+    de = default_experiment(setup.controller)
+    start = start_time if start_time is not None else (de["startTime"] or 0.0)
+    stop = stop_time if stop_time is not None else (de["stopTime"] if de["stopTime"] is not None else 60.0)
+    if step is None:
+        step = de["stepSize"] if de["stepSize"] else 0.001
+    return float(start), float(stop), float(step)

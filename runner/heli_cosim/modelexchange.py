@@ -1,0 +1,289 @@
+"""Model Exchange closed loop: both FMUs' continuous states integrated by ONE
+variable-step scipy solver, piecewise between time events.
+
+RHS(t, x): setTime + setContinuousStates on both, plant outputs -> controller
+inputs -> controller outputs -> plant inputs, then getDerivatives of both.
+Time events (nextEventTime of either FMU) end an integration segment exactly
+there; the solver is restarted after the event. completedIntegratorStep is
+called after every accepted solver step (a step event ends the segment too).
+Outputs are sampled on the output grid from the solver's dense output.
+"""
+
+from __future__ import annotations
+
+import math
+from ctypes import POINTER, c_double
+
+import numpy as np
+
+from .cosim import experiment_times
+from .fmus import Coupling, Instance, Recorder, RunnerError, Setup, apply_assignments, prepare
+from .progress import Progress
+
+METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
+MAX_EVENT_ITERATIONS = 100
+
+
+class States:
+    """Continuous-state I/O of one ME FMU through fmpy's pointer-based API."""
+
+    def __init__(self, fmu, nx: int):
+        self.fmu, self.nx = fmu, nx
+        self.x = np.zeros(nx)
+        self.dx = np.zeros(nx)
+        self._px = self.x.ctypes.data_as(POINTER(c_double))
+        self._pdx = self.dx.ctypes.data_as(POINTER(c_double))
+
+    def set(self, x) -> None:
+        if self.nx:
+            self.x[:] = x
+            self.fmu.setContinuousStates(self._px, self.nx)
+
+    def get(self) -> np.ndarray:
+        if self.nx:
+            self.fmu.getContinuousStates(self._px, self.nx)
+        return self.x.copy()
+
+    def derivatives(self) -> np.ndarray:
+        if self.nx:
+            self.fmu.getDerivatives(self._pdx, self.nx)
+        return self.dx
+
+
+class Loop:
+    """The coupled ME system of controller + plant."""
+
+    def __init__(self, ctrl, plant, setup: Setup, coupling: Coupling):
+        self.ctrl, self.plant = ctrl, plant
+        self.fmus = (ctrl, plant)
+        self.coupling = coupling
+        self.nc = setup.controller.n_states
+        self.np_ = setup.plant.n_states
+        self.sc = States(ctrl, self.nc)
+        self.sp = States(plant, self.np_)
+        self.n = self.nc + self.np_
+        self.n_rhs = 0
+
+    # state vector layout: [controller states, plant states]
+    def get_states(self) -> np.ndarray:
+        return np.concatenate([self.sc.get(), self.sp.get()])
+
+    def set_point(self, t: float, x) -> tuple[np.ndarray, np.ndarray]:
+        for f in self.fmus:
+            f.setTime(t)
+        self.sc.set(x[: self.nc])
+        self.sp.set(x[self.nc :])
+        return self.coupling.exchange()
+
+    def rhs(self, t: float, x) -> np.ndarray:
+        self.n_rhs += 1
+        self.set_point(t, x)
+        return np.concatenate([self.sc.derivatives(), self.sp.derivatives()])
+
+    def event_iteration(self) -> tuple[float, bool, bool]:
+        """fmi2NewDiscreteStates on both until neither needs more.
+
+        Returns (earliest next event time or inf, terminate, states changed).
+        """
+        infos = [None, None]
+        terminate = changed = False
+        for _ in range(MAX_EVENT_ITERATIONS):
+            needed = False
+            for i, f in enumerate(self.fmus):
+                info = f.newDiscreteStates()
+                infos[i] = info
+                needed |= bool(info[0])
+                terminate |= bool(info[1])
+                changed |= bool(info[3])
+            # discrete changes of one FMU may change the other's inputs
+            self.coupling.exchange()
+            if not needed or terminate:
+                break
+        else:
+            raise RunnerError(f"event iteration did not converge in {MAX_EVENT_ITERATIONS} rounds")
+        t_next = math.inf
+        for info in infos:
+            if info[4]:
+                t_next = min(t_next, float(info[5]))
+        return t_next, terminate, changed
+
+    def handle_event(self, t: float, x) -> tuple[float, bool, np.ndarray]:
+        self.set_point(t, x)
+        for f in self.fmus:
+            f.enterEventMode()
+        t_next, terminate, changed = self.event_iteration()
+        for f in self.fmus:
+            f.enterContinuousTimeMode()
+        if changed:
+            x = self.get_states()
+        self.set_point(t, x)
+        return t_next, terminate, np.asarray(x, dtype=float)
+
+    def completed_step(self, t: float, x) -> tuple[bool, bool]:
+        self.set_point(t, x)
+        enter = term = False
+        for f in self.fmus:
+            e, tm = f.completedIntegratorStep()
+            enter |= bool(e)
+            term |= bool(tm)
+        return enter, term
+
+
+def output_grid(start: float, stop: float, output_interval: float) -> np.ndarray:
+    if not output_interval > 0:
+        raise RunnerError(f"output interval must be > 0, got {output_interval}")
+    m = int(math.floor((stop - start) / output_interval + 1e-9))
+    grid = start + output_interval * np.arange(m + 1)
+    if stop - grid[-1] > 1e-9 * max(1.0, abs(stop)):
+        grid = np.append(grid, stop)
+    return grid
+
+
+def me_instances(
+    ctrl,
+    plant,
+    setup: Setup,
+    start: float,
+    stop: float,
+    output_interval: float = 0.01,
+    rtol: float = 1e-8,
+    atol: float = 1e-8,
+    method: str = "RK45",
+    max_step: float = math.inf,
+    progress: Progress | None = None,
+    stats: dict | None = None,
+) -> tuple[list[str], np.ndarray]:
+    """Run the ME loop on two instantiated models (fmpy FMU2Model or duck-typed doubles)."""
+    import scipy.integrate as si
+
+    if method not in METHODS:
+        raise RunnerError(f"unknown solver method '{method}' (one of {', '.join(METHODS)})")
+    solver_cls = getattr(si, method)
+    if not stop > start:
+        raise RunnerError(f"stop time {stop} must be after start time {start}")
+    grid = output_grid(start, stop, output_interval)
+    eps = 1e-9 * max(1.0, abs(stop), abs(start))
+    if max_step is None or not max_step > 0:
+        max_step = math.inf
+
+    from .cosim import initialize
+
+    coupling = initialize(ctrl, plant, setup, start, stop, tolerance=rtol)
+    loop = Loop(ctrl, plant, setup, coupling)
+    if loop.n == 0:
+        raise RunnerError("neither FMU has continuous states; use --interface co-simulation")
+    rec = Recorder(setup.names, len(grid))
+
+    # after exitInitializationMode both FMUs are in event mode
+    t_next, terminate, _ = loop.event_iteration()
+    for f in loop.fmus:
+        f.enterContinuousTimeMode()
+    x = loop.get_states()
+    t = start
+    k = 0
+    n_steps = n_events = 0
+    events = []
+
+    def sample_now(t_s: float, x_s) -> None:
+        yc, yp = loop.set_point(t_s, x_s)
+        rec.record(t_s, yc, yp)
+
+    try:
+        while True:
+            if k < len(grid) and abs(grid[k] - t) <= eps:
+                sample_now(grid[k], x)
+                k += 1
+            if terminate or t >= stop - eps:
+                break
+            if t_next <= t + eps:
+                if events and abs(events[-1] - t) <= eps:
+                    # already handled at t: a stale/past nextEventTime is ignored
+                    t_ev = math.inf
+                else:
+                    # an FMU asks for an event now (nextEventTime == t): handle it
+                    t_ev = t
+            else:
+                t_ev = t_next
+            seg_end = min(t_ev, stop)
+            step_event = False
+            if seg_end > t + eps:
+                solver = solver_cls(loop.rhs, t, x, seg_end, rtol=rtol, atol=atol, max_step=max_step)
+                while solver.status == "running":
+                    msg = solver.step()
+                    if solver.status == "failed":
+                        raise RunnerError(f"{method} failed at t = {solver.t:.9g} s: {msg}")
+                    n_steps += 1
+                    t_new = solver.t
+                    if k < len(grid) and grid[k] <= t_new + eps and grid[k] < seg_end - eps:
+                        dense = solver.dense_output()
+                        while k < len(grid) and grid[k] <= t_new + eps and grid[k] < seg_end - eps:
+                            sample_now(grid[k], dense(grid[k]))
+                            k += 1
+                    enter, term = loop.completed_step(t_new, solver.y)
+                    if progress is not None:
+                        progress.update(t_new)
+                    if term:
+                        terminate = True
+                        break
+                    if enter and t_new < seg_end - eps:
+                        step_event = True
+                        break
+                t, x = float(solver.t), np.array(solver.y, dtype=float)
+                if abs(t - seg_end) <= eps:
+                    t = seg_end
+            else:
+                t = seg_end
+            if terminate:
+                loop.set_point(t, x)
+                break
+            at_time_event = abs(t - t_ev) <= eps and t_ev <= stop + eps
+            if step_event or at_time_event:
+                n_events += 1
+                events.append(t)
+                t_next, terminate, x = loop.handle_event(t, x)
+    except RunnerError:
+        raise
+    except Exception as e:
+        raise RunnerError(f"model exchange failed at t = {t:.6g} s: {e}") from e
+    if progress is not None:
+        progress.update(stop)
+    if stats is not None:
+        stats.update(steps=n_steps, rhs_evaluations=loop.n_rhs, events=events, n_events=n_events)
+    return rec.result()
+
+
+def run_model_exchange(
+    controller,
+    plant,
+    stop_time: float | None = None,
+    output_interval: float = 0.01,
+    params=None,
+    rtol: float = 1e-8,
+    atol: float = 1e-8,
+    method: str = "RK45",
+    max_step: float = math.inf,
+    start_time: float | None = None,
+    progress: bool = False,
+    setup: Setup | None = None,
+    logging_on: bool = False,
+    stats: dict | None = None,
+) -> tuple[list[str], np.ndarray]:
+    """Closed loop in Model Exchange, one scipy solver over both FMUs' states.
+
+    Returns (column names, data array) sampled on the output grid.
+    """
+    if setup is None:
+        setup = prepare(controller, plant, params)
+    start, stop, _ = experiment_times(setup, start_time, stop_time, None)
+    ci = Instance(setup.controller, "me", logging_on)
+    pi = None
+    try:
+        pi = Instance(setup.plant, "me", logging_on)
+        with Progress(start, stop, enabled=progress) as bar:
+            return me_instances(
+                ci.fmu, pi.fmu, setup, start, stop, output_interval, rtol, atol, method, max_step, bar, stats
+            )
+    finally:
+        if pi is not None:
+            pi.close(terminate=True)
+        ci.close(terminate=True)

@@ -1,0 +1,226 @@
+"""Summary metrics of a closed-loop run, written as JSON and Markdown."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from typing import Any, Sequence
+
+import numpy as np
+
+#: the paper's scenario phases: lift, turn + figure-eight, settled, after mass drop, late
+PHASES = [(0.0, 10.0), (10.0, 30.0), (15.0, 30.0), (30.0, 60.0), (45.0, 60.0)]
+AXES = ("x", "y", "z")
+ACTUATORS = ("T_m", "T_t", "a_s", "b_s")
+UNITS = {"T_m": "N", "T_t": "N", "a_s": "rad", "b_s": "rad"}
+
+
+def column(names: Sequence[str], data: np.ndarray, name: str) -> np.ndarray | None:
+    try:
+        return data[:, list(names).index(name)]
+    except ValueError:
+        return None
+
+
+def vector(names, data, prefix: str) -> np.ndarray | None:
+    cols = [column(names, data, prefix + a) for a in AXES]
+    if any(c is None for c in cols):
+        return None
+    return np.column_stack(cols)
+
+
+def e_R_norm(names, data) -> np.ndarray | None:
+    c = column(names, data, "e_R_norm")
+    if c is not None:
+        return c
+    v = vector(names, data, "e_R_")
+    return None if v is None else np.linalg.norm(v, axis=1)
+
+
+def p_e_norm(names, data) -> np.ndarray | None:
+    v = vector(names, data, "p_e_")
+    if v is None:
+        p, pc = vector(names, data, "p_"), vector(names, data, "p_c_")
+        if p is None or pc is None:
+            return None
+        v = p - pc
+    return np.linalg.norm(v, axis=1)
+
+
+def _f(x) -> float | None:
+    if x is None:
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def _peak(t, y, mask=None) -> dict | None:
+    if y is None:
+        return None
+    if mask is not None:
+        t, y = t[mask], y[mask]
+    if len(y) == 0:
+        return None
+    if np.all(np.isnan(y)):
+        return {"value": None, "t": None}
+    i = int(np.nanargmax(y))
+    return {"value": _f(y[i]), "t": _f(t[i])}
+
+
+def summarize(
+    names: Sequence[str],
+    data: np.ndarray,
+    wall_time: float | None = None,
+    kappa_f: dict | None = None,
+    meta: dict | None = None,
+) -> dict[str, Any]:
+    """Metrics of a run; every entry is JSON-serialisable (None where not available)."""
+    names = list(names)
+    t = data[:, 0]
+    t0, t1 = float(t[0]), float(t[-1])
+    eps = 1e-9 * max(1.0, abs(t1))
+    s: dict[str, Any] = {}
+    if meta:
+        s["run"] = dict(meta)
+    s["t_start"], s["t_end"], s["samples"] = t0, t1, int(len(t))
+    s["finite"] = bool(np.all(np.isfinite(data)))
+
+    eR = e_R_norm(names, data)
+    if eR is not None:
+        whole = _peak(t, eR)
+        after = _peak(t, eR, t >= t0 + 1.0 - eps)
+        s["e_R_norm"] = {
+            "peak": whole,
+            "peak_after_1s": after,
+            "below_1": bool(np.all(eR < 1.0)),
+        }
+
+    pe = p_e_norm(names, data)
+    if pe is not None:
+        phases = []
+        spans = [("whole run", t0, t1)] + [
+            (f"{a:g}-{b:g} s", a, b) for a, b in PHASES if a >= t0 - eps and b <= t1 + eps
+        ]
+        for label, a, b in spans:
+            m = (t >= a - eps) & (t <= b + eps)
+            seg = pe[m]
+            if len(seg) == 0:
+                continue
+            phases.append(
+                {
+                    "phase": label,
+                    "from": a,
+                    "to": b,
+                    "rms": _f(np.sqrt(np.mean(seg**2))),
+                    "max": _f(np.max(seg)),
+                }
+            )
+        s["p_e_norm"] = {"phases": phases, "final": _f(pe[-1])}
+        pez = column(names, data, "p_e_z")
+        if pez is not None:
+            s["p_e_z_final"] = _f(pez[-1])
+
+    for key, prefix in (("sigma_hat_max_abs", "sigma_hat_"), ("zeta_hat_max_abs", "zeta_hat_")):
+        v = vector(names, data, prefix)
+        if v is not None:
+            s[key] = {a: _f(np.max(np.abs(v[:, i]))) for i, a in enumerate(AXES)}
+    if kappa_f and "sigma_hat_max_abs" in s:
+        s["kappa_f"] = {a: _f(kappa_f[a]) for a in AXES if a in kappa_f}
+        s["sigma_hat_within_kappa"] = bool(
+            all(
+                s["sigma_hat_max_abs"][a] is not None
+                and s["sigma_hat_max_abs"][a] <= kappa_f[a] * (1 + 1e-9) + 1e-12
+                for a in AXES
+                if a in kappa_f
+            )
+        )
+
+    act = {}
+    for name in ACTUATORS:
+        c = column(names, data, name)
+        if c is not None:
+            act[name] = {"min": _f(np.min(c)), "max": _f(np.max(c)), "unit": UNITS[name]}
+    if act:
+        s["actuators"] = act
+    s["wall_time_s"] = _f(wall_time)
+    return s
+
+
+def _fmt(x, digits=4) -> str:
+    if x is None:
+        return "n/a"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, (int, float)):
+        return f"{x:.{digits}g}"
+    return str(x)
+
+
+def to_markdown(s: dict) -> str:
+    lines = ["# Closed-loop summary", ""]
+    run = s.get("run")
+    if run:
+        for k, v in run.items():
+            if isinstance(v, (list, tuple)):
+                v = ", ".join(str(x) for x in v) if v else "(none)"
+            lines.append(f"- {k}: {v}")
+        lines.append("")
+    lines.append(
+        f"Simulated {_fmt(s['t_start'])}–{_fmt(s['t_end'])} s, {s['samples']} samples, "
+        f"wall time {_fmt(s.get('wall_time_s'))} s; all values finite: {_fmt(s['finite'])}."
+    )
+    lines.append("")
+    if "e_R_norm" in s:
+        e = s["e_R_norm"]
+        lines += [
+            "## Attitude error ‖e_R‖",
+            "",
+            f"- peak: {_fmt(e['peak']['value'])} at t = {_fmt(e['peak']['t'])} s",
+        ]
+        if e["peak_after_1s"]:
+            lines.append(
+                f"- peak after 1 s: {_fmt(e['peak_after_1s']['value'])} at t = {_fmt(e['peak_after_1s']['t'])} s"
+            )
+        lines += [f"- below 1 all the time: {_fmt(e['below_1'])}", ""]
+    if "p_e_norm" in s:
+        lines += ["## Position error ‖p_e‖ [m]", "", "| phase | RMS | max |", "| --- | --- | --- |"]
+        for ph in s["p_e_norm"]["phases"]:
+            lines.append(f"| {ph['phase']} | {_fmt(ph['rms'])} | {_fmt(ph['max'])} |")
+        lines += ["", f"final ‖p_e‖ = {_fmt(s['p_e_norm']['final'])} m"]
+        if "p_e_z_final" in s:
+            lines[-1] += f", final p_e_z = {_fmt(s['p_e_z_final'])} m"
+        lines.append("")
+    for key, title in (("sigma_hat_max_abs", "max |σ̂_i|"), ("zeta_hat_max_abs", "max |ς̂_i|")):
+        if key in s:
+            v = s[key]
+            line = f"- {title}: x {_fmt(v['x'])}, y {_fmt(v['y'])}, z {_fmt(v['z'])}"
+            if key == "sigma_hat_max_abs" and "kappa_f" in s:
+                k = s["kappa_f"]
+                line += (
+                    f" (κ_f = {', '.join(_fmt(k.get(a)) for a in AXES)}; within: "
+                    f"{_fmt(s['sigma_hat_within_kappa'])})"
+                )
+            lines.append(line)
+    if "actuators" in s:
+        lines += ["", "## Actuators", "", "| input | min | max | unit |", "| --- | --- | --- | --- |"]
+        for name, v in s["actuators"].items():
+            lines.append(f"| {name} | {_fmt(v['min'])} | {_fmt(v['max'])} | {v['unit']} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_summary(s: dict, out_dir: str) -> tuple[str, str]:
+    os.makedirs(out_dir, exist_ok=True)
+    pj = os.path.join(out_dir, "summary.json")
+    pm = os.path.join(out_dir, "summary.md")
+    with open(pj, "w") as f:
+        json.dump(s, f, indent=2)
+        f.write("\n")
+    with open(pm, "w") as f:
+        f.write(to_markdown(s))
+    return pj, pm
+
+
+def write_csv(names: Sequence[str], data: np.ndarray, path: str) -> None:
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    np.savetxt(path, data, delimiter=",", header=",".join(names), comments="", fmt="%.10g")
