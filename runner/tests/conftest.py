@@ -1,0 +1,31 @@
+import os
+import sys
+
+import pytest
+
+sys.path.insert(0, os.path.dirname(__file__))
+
+from fakes import controller_variables, plant_variables, write_md  # noqa: E402
+
+from heli_cosim.fmus import load_side  # noqa: E402
+
+
+@pytest.fixture
+def md_files(tmp_path):
+    """Paths of spec-like controller/plant modelDescription.xml files."""
+    c = write_md(tmp_path / "controller" / "modelDescription.xml", "heli_controller", controller_variables())
+    p = write_md(tmp_path / "plant" / "modelDescription.xml", "heli_plant", plant_variables())
+    return c, p
+
+
+@pytest.fixture
+def sides(md_files):
+    c, p = md_files
+    return load_side(c, "controller"), load_side(p, "plant")
+
+
+@pytest.fixture
+def me_sides(tmp_path):
+    c = write_md(tmp_path / "mc" / "modelDescription.xml", "heli_controller", controller_variables(), n_states=1)
+    p = write_md(tmp_path / "mp" / "modelDescription.xml", "heli_plant", plant_variables(), n_states=1)
+    return load_side(c, "controller"), load_side(p, "plant")

@@ -1,0 +1,385 @@
+"""Test doubles: modelDescription.xml writers with the SPEC's variable tables, and
+duck-typed CS slaves / ME models that log every call."""
+
+from __future__ import annotations
+
+import math
+import os
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+AX = ("x", "y", "z")
+R_NAMES = [f"R_{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
+FEEDBACK = [f"p_{a}" for a in AX] + [f"v_{a}" for a in AX] + R_NAMES + [f"omega_{a}" for a in AX]
+REFS = [f"{k}_ref_{a}" for k in ("p", "v", "a") for a in AX]
+ACTUATORS = ["T_m", "T_t", "a_s", "b_s"]
+
+
+def controller_variables():
+    """(name, causality, type, start, variability) as in SPEC §4 (a subset of the parameters)."""
+    v = []
+    for n in FEEDBACK:
+        v.append((n, "input", "Real", 1.0 if n in ("R_11", "R_22", "R_33") else 0.0, "continuous"))
+    for n in REFS:
+        v.append((n, "input", "Real", 0.0, "continuous"))
+    for n in ACTUATORS + [f"p_c_{a}" for a in AX] + [f"p_e_{a}" for a in AX] + [f"e_R_{a}" for a in AX] + [
+        "e_R_norm"
+    ] + [f"sigma_hat_{a}" for a in AX] + [f"zeta_hat_{a}" for a in AX] + [f"U_{a}" for a in AX]:
+        v.append((n, "output", "Real", None, "continuous"))
+    v += [
+        ("m", "parameter", "Real", 8.2, "fixed"),
+        ("k_p", "parameter", "Real", 1.0, "fixed"),
+        ("gamma_f", "parameter", "Real", 0.02, "fixed"),
+        ("kappa_f_x", "parameter", "Real", 2.0, "fixed"),
+        ("kappa_f_y", "parameter", "Real", 2.0, "fixed"),
+        ("kappa_f_z", "parameter", "Real", 2.0, "fixed"),
+        ("solver_step", "parameter", "Real", 0.001, "fixed"),
+        ("reference", "parameter", "Integer", 1, "fixed"),
+    ]
+    return v
+
+
+def plant_variables(drop=()):
+    v = []
+    starts = {"T_m": 80.442, "T_t": 6.921}
+    for n in ACTUATORS + [f"F_ext_{a}" for a in AX] + [f"tau_ext_{a}" for a in AX]:
+        v.append((n, "input", "Real", starts.get(n, 0.0), "continuous"))
+    for n in FEEDBACK + ["phi", "theta", "psi", "mass"]:
+        v.append((n, "output", "Real", None, "continuous"))
+    v += [
+        ("m", "parameter", "Real", 8.2, "fixed"),
+        ("p0_x", "parameter", "Real", 5.0, "fixed"),
+        ("mass_drop_time", "parameter", "Real", 30.0, "fixed"),
+        ("mass_drop_fraction", "parameter", "Real", 0.4, "fixed"),
+        ("solver_step", "parameter", "Real", 0.001, "fixed"),
+    ]
+    return [x for x in v if x[0] not in drop]
+
+
+def write_md(path, model_identifier, variables, n_states=0, stop_time=60.0, step=0.001):
+    """Write a valid FMI 2.0 modelDescription.xml (CS + ME) and return its path."""
+    lines = [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        f'<fmiModelDescription fmiVersion="2.0" modelName="{model_identifier}" '
+        f'guid="{{{model_identifier}-guid}}" numberOfEventIndicators="0">',
+        f'  <ModelExchange modelIdentifier="{model_identifier}"/>',
+        f'  <CoSimulation modelIdentifier="{model_identifier}" canHandleVariableCommunicationStepSize="true"/>',
+        f'  <DefaultExperiment startTime="0" stopTime="{stop_time}" stepSize="{step}"/>',
+        "  <ModelVariables>",
+    ]
+    outputs, ders = [], []
+    idx = 0
+    allvars = list(variables)
+    for i in range(n_states):
+        allvars.append((f"x{i}", "local", "Real", 0.0, "continuous"))
+    for i in range(n_states):
+        allvars.append((f"der(x{i})", "local", "Real", None, "continuous", len(variables) + i + 1))
+    for vr, item in enumerate(allvars):
+        name, caus, typ, start, var = item[:5]
+        idx += 1
+        attrs = f'name={quoteattr(name)} valueReference="{vr}" causality="{caus}" variability="{var}"'
+        if caus == "parameter":
+            attrs += ' initial="exact"'
+        if caus == "local" and start is not None:
+            attrs += ' initial="exact"'
+        inner = f"<{typ}"
+        if len(item) > 5:
+            inner += f' derivative="{item[5]}"'
+        if start is not None:
+            inner += f' start="{start}"'
+        inner += "/>"
+        lines.append(f"    <ScalarVariable {attrs}>{inner}</ScalarVariable>")
+        if caus == "output":
+            outputs.append(idx)
+        if len(item) > 5:
+            ders.append(idx)
+    lines.append("  </ModelVariables>")
+    lines.append("  <ModelStructure>")
+    if outputs:
+        lines.append("    <Outputs>")
+        lines += [f'      <Unknown index="{i}"/>' for i in outputs]
+        lines.append("    </Outputs>")
+    if ders:
+        lines.append("    <Derivatives>")
+        lines += [f'      <Unknown index="{i}"/>' for i in ders]
+        lines.append("    </Derivatives>")
+    lines.append("  </ModelStructure>")
+    lines.append("</fmiModelDescription>")
+    os.makedirs(os.path.dirname(str(path)), exist_ok=True)
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+    return str(path)
+
+
+class FakeFMU:
+    """Values by value reference, a shared call log, FMI-ish state checks."""
+
+    def __init__(self, role, side, log):
+        self.role, self.side, self.log = role, side, log
+        self.values = {}
+        from heli_cosim.fmus import convert_value
+
+        for v in side.md.modelVariables:
+            self.values[v.valueReference] = convert_value(v, v.start) if v.start is not None else 0.0
+        self.vr = {v.name: v.valueReference for v in side.md.modelVariables}
+        self.mode = "instantiated"
+        self.time = None
+        self.params_at_init = None
+
+    # helpers
+    def __getitem__(self, name):
+        return self.values[self.vr[name]]
+
+    def __setitem__(self, name, value):
+        self.values[self.vr[name]] = value
+
+    def _log(self, *entry):
+        self.log.append((self.role,) + entry)
+
+    def compute(self):
+        """Update outputs from inputs/states (override)."""
+
+    # FMI API (fmpy's high-level method names)
+    def setupExperiment(self, tolerance=None, startTime=0.0, stopTime=None):
+        self._log("setupExperiment", startTime, stopTime)
+        self.time = startTime
+
+    def enterInitializationMode(self):
+        assert self.mode == "instantiated"
+        self._log("enterInitializationMode")
+        self.mode = "init"
+        self.params_at_init = dict(self.values)
+
+    def exitInitializationMode(self):
+        assert self.mode == "init"
+        self._log("exitInitializationMode")
+        self.on_exit_init()
+        self.mode = self.after_init_mode
+
+    after_init_mode = "step"
+
+    def on_exit_init(self):
+        pass
+
+    def getReal(self, vrs):
+        self._log("getReal", tuple(vrs))
+        self.compute()
+        return [float(self.values[v]) for v in vrs]
+
+    def setReal(self, vrs, vals):
+        self._log("setReal", tuple(vrs), tuple(vals))
+        for v, x in zip(vrs, vals):
+            assert isinstance(x, float)
+            self.values[v] = x
+
+    def setInteger(self, vrs, vals):
+        self._log("setInteger", tuple(vrs), tuple(vals))
+        for v, x in zip(vrs, vals):
+            assert isinstance(x, int)
+            self.values[v] = x
+
+    def setBoolean(self, vrs, vals):
+        self._log("setBoolean", tuple(vrs), tuple(vals))
+        for v, x in zip(vrs, vals):
+            self.values[v] = bool(x)
+
+    def terminate(self):
+        self._log("terminate")
+
+
+class IntegratorPlant(FakeFMU):
+    """CS plant: p_x' = T_m with T_m held over the step (exact explicit Euler); p_x(0) = p0_x."""
+
+    def on_exit_init(self):
+        self["p_x"] = self["p0_x"]
+
+    def compute(self):
+        if self.mode == "init":
+            self["p_x"] = self["p0_x"]
+        self["mass"] = self["m"]
+
+    def doStep(self, t, h, noSetFMUStatePriorToCurrentPoint=True):
+        self._log("doStep", t, h)
+        assert self.mode == "step"
+        assert t == self.time, f"doStep at {t!r}, FMU time {self.time!r}"
+        self["p_x"] = self["p_x"] + h * self["T_m"]
+        self.time = t + h
+
+
+class PController(FakeFMU):
+    """CS controller: T_m = -k_p (p_x - 1); remembers p_x seen at initialization."""
+
+    def on_exit_init(self):
+        self.p_x_at_init = self["p_x"]
+
+    def compute(self):
+        self["T_m"] = -self["k_p"] * (self["p_x"] - 1.0)
+        self["p_e_x"] = self["p_x"] - 1.0
+
+    def doStep(self, t, h, noSetFMUStatePriorToCurrentPoint=True):
+        self._log("doStep", t, h)
+        assert self.mode == "step"
+        assert t == self.time, f"doStep at {t!r}, FMU time {self.time!r}"
+        self.time = t + h
+
+
+class FastIO:
+    """Has fmi2GetReal/fmi2SetReal + component like an fmpy FMU."""
+
+    component = object()
+
+    def __init__(self, n):
+        self.store = np.arange(n, dtype=float) * 1.5
+        self.calls = 0
+
+    def fmi2GetReal(self, c, vr, nvr, value):
+        self.calls += 1
+        for i in range(nvr):
+            value[i] = self.store[vr[i]]
+        return 0
+
+    def fmi2SetReal(self, c, vr, nvr, value):
+        self.calls += 1
+        for i in range(nvr):
+            self.store[vr[i]] = value[i]
+        return 0
+
+
+# ---------------------------------------------------------------- Model Exchange
+
+
+class FakeME(FakeFMU):
+    """ME double over fmpy's FMU2Model API (pointer-based state calls)."""
+
+    after_init_mode = "event"
+    #: (event time, name) of the time events this FMU reports
+    event_time = math.inf
+
+    def __init__(self, role, side, log, nx):
+        super().__init__(role, side, log)
+        self.nx = nx
+        self.x = np.zeros(nx)
+        self.event_done = False
+        self.n_set_time = 0
+
+    def setTime(self, t):
+        self.n_set_time += 1
+        if self.mode == "ct" and not self.event_done:
+            assert t <= self.event_time + 1e-12, f"{self.role}: setTime({t}) beyond unhandled event at {self.event_time}"
+        self.time = t
+
+    def setContinuousStates(self, px, nx):
+        assert nx == self.nx
+        self._log("setContinuousStates")
+        self.x[:] = np.ctypeslib.as_array(px, shape=(nx,))
+
+    def getContinuousStates(self, px, nx):
+        assert nx == self.nx
+        np.ctypeslib.as_array(px, shape=(nx,))[:] = self.x
+
+    def getDerivatives(self, pdx, nx):
+        assert nx == self.nx
+        self._log("getDerivatives")
+        np.ctypeslib.as_array(pdx, shape=(nx,))[:] = self.derivatives()
+
+    def enterEventMode(self):
+        assert self.mode == "ct"
+        self._log("enterEventMode", self.time)
+        self.mode = "event"
+
+    def enterContinuousTimeMode(self):
+        assert self.mode == "event"
+        self._log("enterContinuousTimeMode", self.time)
+        self.mode = "ct"
+
+    def newDiscreteStates(self):
+        assert self.mode == "event"
+        changed = False
+        if not self.event_done and self.time >= self.event_time - 1e-12:
+            self.event_done = True
+            changed = self.on_event()
+            self._log("event", self.time)
+        nxt = not self.event_done and math.isfinite(self.event_time)
+        return (False, False, False, changed, nxt, self.event_time if nxt else 0.0)
+
+    def completedIntegratorStep(self, noSetFMUStatePriorToCurrentPoint=True):
+        self._log("completedIntegratorStep", self.time)
+        return False, False
+
+    def on_event(self):
+        return False
+
+
+class MEPlant(FakeME):
+    """x' = g T_m, p_x = x; at t=30: g 1 -> 0.5 and x jumps by +1 (states changed)."""
+
+    event_time = 30.0
+
+    def __init__(self, role, side, log):
+        super().__init__(role, side, log, nx=1)
+        self.g = 1.0
+
+    def on_exit_init(self):
+        self.x[0] = self["p0_x"]
+
+    def compute(self):
+        self["p_x"] = self["p0_x"] if self.mode == "init" else float(self.x[0])
+
+    def derivatives(self):
+        return [self.g * self["T_m"]]
+
+    def on_event(self):
+        self.g = 0.5
+        self.x[0] += 1.0
+        return True
+
+
+class MEController(FakeME):
+    """z' = p_x (zeta_hat_x = z); T_m = -k_p (p_x - r); r 1 -> 2 at t = 10."""
+
+    event_time = 10.0
+
+    def __init__(self, role, side, log):
+        super().__init__(role, side, log, nx=1)
+        self.r = 1.0
+
+    def compute(self):
+        self["T_m"] = -self["k_p"] * (self["p_x"] - self.r)
+        self["p_c_x"] = self.r
+        self["zeta_hat_x"] = float(self.x[0])
+
+    def derivatives(self):
+        return [self["p_x"]]
+
+    def on_event(self):
+        self.r = 2.0
+        return False
+
+
+def me_closed_form(t, a=0.5, x0=5.0):
+    """x(t), z(t) of the MEPlant/MEController loop with k_p = a."""
+    segs = [(0.0, 1.0, 1.0), (10.0, 2.0, 1.0), (30.0, 2.0, 0.5)]
+    xs, zs = x0, 0.0
+    out_x, out_z = [], []
+    # state at each segment start
+    starts = []
+    for i, (ts, r, g) in enumerate(segs):
+        if i == 2:
+            xs += 1.0  # jump at 30
+        starts.append((ts, r, g, xs, zs))
+        te = segs[i + 1][0] if i + 1 < len(segs) else math.inf
+        if math.isfinite(te):
+            k = a * g
+            d = te - ts
+            zs = zs + r * d + (xs - r) * (1 - math.exp(-k * d)) / k
+            xs = r + (xs - r) * math.exp(-k * d)
+    for tt in np.atleast_1d(t):
+        for ts, r, g, xs0, zs0 in reversed(starts):
+            if tt >= ts:
+                k = a * g
+                d = tt - ts
+                out_x.append(r + (xs0 - r) * math.exp(-k * d))
+                out_z.append(zs0 + r * d + (xs0 - r) * (1 - math.exp(-k * d)) / k)
+                break
+    return np.array(out_x), np.array(out_z)
