@@ -1,0 +1,111 @@
+import numpy as np
+import pytest
+
+from fakes import FastIO, IntegratorPlant, PController
+
+from heli_cosim.cosim import TimeGrid, cosim_instances
+from heli_cosim.fmus import RealIO, RunnerError, prepare
+
+
+def _run(sides, stop=1.0, step=0.1, output_interval=0.2, params=("controller.k_p=0.5",)):
+    c, p = sides
+    setup = prepare(c, p, list(params))
+    log = []
+    ctrl, plant = PController("controller", c, log), IntegratorPlant("plant", p, log)
+    names, data = cosim_instances(ctrl, plant, setup, 0.0, stop, step, output_interval)
+    return setup, ctrl, plant, log, names, data
+
+
+def test_time_grid_not_accumulated():
+    g = TimeGrid.make(0.0, 60.0, 0.001, 0.01)
+    assert g.n_steps == 60000 and g.every == 10 and g.n_records == 6001
+    assert g.t(59999) == 59999 * 0.001 and g.stop == 60000 * 0.001
+    acc = 0.0
+    for _ in range(60000):
+        acc += 0.001
+    assert acc != 60.0 and g.stop == 60.0  # the accumulated sum drifts; the grid does not
+
+
+def test_time_grid_rejects_bad_input():
+    for args in [(0, 1, 0, 0.1), (0, 1, -1, 0.1), (1, 1, 0.1, 0.1), (0, 1, 0.1, 0)]:
+        with pytest.raises(RunnerError):
+            TimeGrid.make(*args)
+    with pytest.warns(UserWarning):
+        TimeGrid.make(0, 1, 0.3, 0.3)
+
+
+def test_closed_loop_matches_closed_form(sides):
+    # p_{k+1} = p_k + h T_m,k ; T_m,k = -a (p_k - 1)  =>  p_k = 1 + 4 (1 - a h)^k
+    setup, ctrl, plant, log, names, data = _run(sides, stop=2.0, step=0.1, output_interval=0.2)
+    t = data[:, 0]
+    np.testing.assert_array_equal(t, [0.0 + k * 0.1 for k in range(0, 21, 2)])
+    k = np.arange(0, 21, 2)
+    px = data[:, names.index("p_x")]
+    np.testing.assert_allclose(px, 1 + 4 * (1 - 0.05) ** k, rtol=1e-12)
+    tm = data[:, names.index("T_m")]
+    np.testing.assert_allclose(tm, -0.5 * (px - 1), rtol=1e-12)  # controller output at the same t
+    assert data[0, names.index("mass")] == 8.2
+    assert np.all(np.isfinite(data))
+
+
+def test_doStep_times_and_steps(sides):
+    *_, log, names, data = _run(sides, stop=1.0, step=0.1)
+    for role in ("controller", "plant"):
+        steps = [e[2:] for e in log if e[0] == role and e[1] == "doStep"]
+        assert len(steps) == 10
+        assert [s[0] for s in steps] == [k * 0.1 for k in range(10)]
+        # each step lands exactly on the next grid point
+        assert [s[0] + s[1] for s in steps] == [(k + 1) * 0.1 for k in range(10)]
+
+
+def test_call_order_per_step(sides):
+    setup, ctrl, plant, log, names, data = _run(sides, stop=0.3, step=0.1)
+    after_init = [i for i, e in enumerate(log) if e[1] == "exitInitializationMode"][-1] + 1
+    seq = [(e[0], e[1]) for e in log[after_init:] if e[1] in ("getReal", "setReal", "doStep")]
+    one = [
+        ("plant", "getReal"),
+        ("controller", "setReal"),
+        ("controller", "getReal"),
+        ("plant", "setReal"),
+        ("controller", "doStep"),
+        ("plant", "doStep"),
+    ]
+    final = one[:4]
+    assert seq == one * 3 + final
+
+
+def test_vectorised_io_one_call_per_direction(sides):
+    setup, ctrl, plant, log, names, data = _run(sides, stop=0.2, step=0.1)
+    c, p = sides
+    gets = [e for e in log if e[0] == "plant" and e[1] == "getReal"]
+    # all plant outputs in one call
+    assert all(len(e[2]) == len(p.real_outputs) for e in gets)
+    sets = [e for e in log if e[0] == "controller" and e[1] == "setReal" and len(e[2]) == 18]
+    assert len(sets) >= 3
+
+
+def test_initialization_sequence(sides):
+    setup, ctrl, plant, log, names, data = _run(sides, stop=0.2, step=0.1, params=("controller.k_p=0.5", "plant.m=7", "reference=2"))
+    ev = [(e[0], e[1]) for e in log if e[1] in (
+        "setupExperiment", "setReal", "setInteger", "enterInitializationMode", "exitInitializationMode", "doStep")]
+    i_enter_c = ev.index(("controller", "enterInitializationMode"))
+    i_setint = ev.index(("controller", "setInteger"))
+    assert ev.index(("controller", "setupExperiment")) < i_setint < i_enter_c
+    # parameters applied before initialization
+    assert ctrl.params_at_init[ctrl.vr["k_p"]] == 0.5
+    assert ctrl.params_at_init[ctrl.vr["reference"]] == 2
+    assert plant.params_at_init[plant.vr["m"]] == 7.0
+    # the controller saw the plant's initial position during initialization
+    assert ctrl.p_x_at_init == 5.0
+    assert ev.index(("controller", "exitInitializationMode")) < ev.index(("controller", "doStep"))
+
+
+def test_real_io_fast_path():
+    f = FastIO(6)
+    io = RealIO(f, [4, 1])
+    np.testing.assert_array_equal(io.get(), [6.0, 1.5])
+    io.set([10.0, 20.0])
+    assert f.store[4] == 10.0 and f.store[1] == 20.0 and f.calls == 2
+    empty = RealIO(f, [])
+    empty.set([])
+    assert len(empty.get()) == 0 and f.calls == 2

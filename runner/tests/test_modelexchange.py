@@ -1,0 +1,106 @@
+import numpy as np
+import pytest
+
+from fakes import MEController, MEPlant, me_closed_form
+
+from heli_cosim.fmus import RunnerError, prepare
+from heli_cosim.modelexchange import me_instances, output_grid
+
+
+def _run(me_sides, stop=40.0, output_interval=0.5, method="RK45", rtol=1e-10, atol=1e-12, **kw):
+    c, p = me_sides
+    setup = prepare(c, p, ["controller.k_p=0.5"])
+    log = []
+    ctrl, plant = MEController("controller", c, log), MEPlant("plant", p, log)
+    stats = {}
+    names, data = me_instances(ctrl, plant, setup, 0.0, stop, output_interval, rtol, atol, method,
+                               stats=stats, **kw)
+    return ctrl, plant, log, names, data, stats
+
+
+def test_output_grid():
+    g = output_grid(0.0, 60.0, 0.01)
+    assert len(g) == 6001 and g[0] == 0.0 and g[-1] == 60.0
+    g = output_grid(0.0, 1.05, 0.1)
+    assert g[-1] == 1.05 and len(g) == 12
+
+
+@pytest.mark.parametrize("method", ["RK45", "DOP853", "LSODA"])
+def test_closed_form_through_both_events(me_sides, method):
+    ctrl, plant, log, names, data, stats = _run(me_sides, method=method)
+    t = data[:, 0]
+    np.testing.assert_allclose(t, np.arange(81) * 0.5, atol=1e-12)
+    x_ref, z_ref = me_closed_form(t)
+    np.testing.assert_allclose(data[:, names.index("p_x")], x_ref, rtol=0, atol=2e-6)
+    np.testing.assert_allclose(data[:, names.index("zeta_hat_x")], z_ref, rtol=1e-7, atol=1e-5)
+    # events handled exactly at 10 (controller) and 30 (plant), once each
+    assert stats["events"] == [10.0, 30.0]
+    assert [e[2] for e in log if e[1] == "event"] == [10.0, 30.0]
+
+
+def test_sample_at_event_is_post_event(me_sides):
+    ctrl, plant, log, names, data, _ = _run(me_sides)
+    t = data[:, 0]
+    i10 = int(np.argmin(abs(t - 10.0)))
+    assert data[i10, names.index("p_c_x")] == 2.0  # new reference in force at t = 10
+    px = data[i10, names.index("p_x")]
+    assert data[i10, names.index("T_m")] == pytest.approx(-0.5 * (px - 2.0))
+    i30 = int(np.argmin(abs(t - 30.0)))
+    x_ref, _ = me_closed_form(np.array([30.0]))
+    assert data[i30, names.index("p_x")] == pytest.approx(x_ref[0], abs=2e-6)  # after the +1 jump
+
+
+def test_no_step_across_events_with_large_max_step(me_sides):
+    # the fakes assert on setTime beyond an unhandled event; a huge max_step must not matter
+    _run(me_sides, rtol=1e-6, atol=1e-8, max_step=100.0)
+
+
+def test_mode_sequence(me_sides):
+    ctrl, plant, log, *_ = _run(me_sides, stop=12.0)
+    seq = [(e[0], e[1]) for e in log if e[1] in (
+        "exitInitializationMode", "enterEventMode", "enterContinuousTimeMode", "terminate")]
+    assert seq == [
+        ("controller", "exitInitializationMode"),
+        ("plant", "exitInitializationMode"),
+        ("controller", "enterContinuousTimeMode"),
+        ("plant", "enterContinuousTimeMode"),
+        ("controller", "enterEventMode"),
+        ("plant", "enterEventMode"),
+        ("controller", "enterContinuousTimeMode"),
+        ("plant", "enterContinuousTimeMode"),
+    ]
+    assert any(e[1] == "completedIntegratorStep" for e in log)
+
+
+def test_rhs_propagates_before_derivatives(me_sides):
+    ctrl, plant, log, *_ = _run(me_sides, stop=1.0)
+    # within every RHS evaluation: states set, plant out -> ctrl in -> ctrl out -> plant in, derivatives
+    i = max(i for i, e in enumerate(log) if e[1] == "getDerivatives" and e[0] == "plant")
+    window = [(e[0], e[1]) for e in log[i - 7 : i + 1]]
+    assert window == [
+        ("controller", "setContinuousStates"),
+        ("plant", "setContinuousStates"),
+        ("plant", "getReal"),
+        ("controller", "setReal"),
+        ("controller", "getReal"),
+        ("plant", "setReal"),
+        ("controller", "getDerivatives"),
+        ("plant", "getDerivatives"),
+    ]
+
+
+def test_unknown_method(me_sides):
+    with pytest.raises(RunnerError, match="method"):
+        _run(me_sides, method="Euler")
+
+
+def test_fake_detects_a_solver_that_ignores_events(me_sides, monkeypatch):
+    # sanity check of the test double: hide the controller's nextEventTime -> the
+    # solver runs past t = 10 with the event unhandled and the fake objects
+    def hidden(self):
+        info = MEController.__bases__[0].newDiscreteStates(self)
+        return info[:4] + (False, 0.0)
+
+    monkeypatch.setattr(MEController, "newDiscreteStates", hidden)
+    with pytest.raises(RunnerError, match="beyond unhandled event"):
+        _run(me_sides, stop=20.0)
