@@ -83,7 +83,8 @@ def draw_eR_norm(ax, names, data):
         ax.plot(t, n, color="tab:purple", lw=1.0, label=r"$\|e_R\|$")
     ax.axhline(1.0, color="tab:red", ls="--", lw=1.0, label="bound 1")
     _events(ax, t)
-    ax.set_ylim(0, 1.1)
+    top = float(np.nanmax(n)) if n is not None and np.any(np.isfinite(n)) else 1.0
+    ax.set_ylim(0, max(1.1, 1.05 * top))
     ax.set_xlabel("t [s]")
     ax.set_ylabel(r"$\|e_R\|$ [1]")
     ax.set_title(r"$\|e_R\|$")
