@@ -168,13 +168,22 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
         let _ = (vr, value);
         Ok(())
     }
+    /// Like [`Model::check_real`] for Integer variables. Default: accept.
+    fn check_integer(&self, vr: ValueReference, value: i32) -> Result<(), ModelError> {
+        let _ = (vr, value);
+        Ok(())
+    }
     fn get_integer(&mut self, vr: ValueReference) -> Result<i32, ModelError> {
         let _ = vr;
-        Err(ModelError::Computation("model has no Integer variables".into()))
+        Err(ModelError::Computation(
+            "model has no Integer variables".into(),
+        ))
     }
     fn set_integer(&mut self, vr: ValueReference, value: i32) -> Result<(), ModelError> {
         let _ = (vr, value);
-        Err(ModelError::Computation("model has no Integer variables".into()))
+        Err(ModelError::Computation(
+            "model has no Integer variables".into(),
+        ))
     }
 
     /// Called by fmi2ExitInitializationMode: check parameters, compute
@@ -196,6 +205,12 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
     /// Model Exchange event update at the current time (fmi2NewDiscreteStates).
     /// Returns the next time event, if any.
     fn update_discrete_states(&mut self) -> Result<Option<f64>, ModelError>;
+    /// Whether the last [`Model::update_discrete_states`] changed the
+    /// continuous states (fmi2EventInfo.valuesOfContinuousStatesChanged).
+    /// Default `true`, which is always safe: the integrator re-reads the states.
+    fn continuous_states_changed(&self) -> bool {
+        true
+    }
     /// The next time event after the current time, if any (used after
     /// initialisation and by Co-Simulation).
     fn next_time_event(&self) -> Option<f64>;

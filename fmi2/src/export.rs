@@ -1,0 +1,1021 @@
+//! Every FMI 2.0 function (common, Model Exchange, Co-Simulation) as a generic
+//! `unsafe fn` over a [`Model`]; [`crate::export_fmu!`] emits the C symbols
+//! that forward to them.
+//!
+//! # Safety
+//!
+//! Every function here has the contract of the FMI 2.0 function of the same
+//! name: `c` is null or a component returned by [`instantiate`] for the same
+//! `M` and not yet freed, used by one thread at a time; every non-null pointer
+//! points to as many valid, aligned elements as its count argument says;
+//! strings are NUL-terminated. Null pointers and wrong counts are detected and
+//! answered with `fmi2Error`; panics are caught and never unwind into the
+//! caller.
+#![allow(clippy::missing_safety_doc)]
+
+use std::any::Any;
+use std::ffi::{c_char, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::ptr;
+
+use fmi_sys::fmi2 as sys;
+
+use crate::instance::{mask, Allowed, FmuType, Instance, Status, DISCARD, ERROR, OK};
+use crate::logging::{self, Category, Logger};
+use crate::model::Model;
+use crate::state::{self, StateBox};
+use crate::table;
+use crate::xml;
+
+type Component = sys::fmi2Component;
+
+fn panic_message(payload: &(dyn Any + Send)) -> &str {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        s
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s
+    } else {
+        "panic with a non-string payload"
+    }
+}
+
+/// Run `f` on the instance behind `c` if the state machine allows `a` now;
+/// a panic in `f` puts the instance into the Error state and returns
+/// fmi2Error.
+unsafe fn call<M: Model>(
+    c: Component,
+    a: Allowed,
+    f: impl FnOnce(&mut Instance<M>) -> Status,
+) -> Status {
+    if c.is_null() {
+        return ERROR;
+    }
+    let p = c.cast::<Instance<M>>();
+    let r = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: by the module contract `c` is a live `Instance<M>` created
+        // by `instantiate` and not used concurrently.
+        let inst = unsafe { &mut *p };
+        if !inst.allowed(a) {
+            return ERROR;
+        }
+        f(inst)
+    }));
+    match r {
+        Ok(s) => s,
+        Err(payload) => {
+            let msg = panic_message(payload.as_ref());
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                // SAFETY: as above; the borrow taken in the closure ended
+                // when it unwound.
+                let inst = unsafe { &mut *p };
+                inst.fail(format_args!("{}: internal error: {msg}", a.name));
+            }));
+            ERROR
+        }
+    }
+}
+
+/// `n` elements at `p`; `None` if `p` is null or misaligned while `n > 0`.
+unsafe fn slice<'a, T>(p: *const T, n: usize) -> Option<&'a [T]> {
+    if n == 0 {
+        return Some(&[]);
+    }
+    if p.is_null() || !p.is_aligned() {
+        return None;
+    }
+    // SAFETY: non-null and aligned; the caller guarantees `n` valid elements.
+    Some(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// Mutable version of [`slice`].
+unsafe fn slice_mut<'a, T>(p: *mut T, n: usize) -> Option<&'a mut [T]> {
+    if n == 0 {
+        return Some(&mut []);
+    }
+    if p.is_null() || !p.is_aligned() {
+        return None;
+    }
+    // SAFETY: non-null and aligned; the caller guarantees `n` valid, writable
+    // elements not aliased during the call.
+    Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+/// `*p` as a mutable reference, `None` if null or misaligned.
+unsafe fn out<'a, T>(p: *mut T) -> Option<&'a mut T> {
+    if p.is_null() || !p.is_aligned() {
+        return None;
+    }
+    // SAFETY: non-null, aligned, and valid for writes per the caller.
+    Some(unsafe { &mut *p })
+}
+
+fn null_arg<M: Model>(inst: &Instance<M>, function: &str, arg: &str) -> Status {
+    inst.error(format_args!("{function}: argument {arg} is a null pointer"))
+}
+
+/// A C string argument as UTF-8 (lossy), `None` if null.
+unsafe fn c_str(s: sys::fmi2String) -> Option<String> {
+    if s.is_null() {
+        return None;
+    }
+    // SAFETY: non-null, NUL-terminated per the caller.
+    Some(unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
+}
+
+// ---- common functions ------------------------------------------------------
+
+pub fn get_types_platform() -> *const c_char {
+    sys::fmi2TypesPlatform.as_ptr().cast()
+}
+
+pub fn get_version() -> *const c_char {
+    sys::fmi2Version.as_ptr().cast()
+}
+
+pub unsafe fn set_debug_logging<M: Model>(
+    c: Component,
+    logging_on: sys::fmi2Boolean,
+    n_categories: usize,
+    categories: *const sys::fmi2String,
+) -> Status {
+    const F: &str = "fmi2SetDebugLogging";
+    let body = |inst: &mut Instance<M>| {
+        // SAFETY: `categories` has `n_categories` elements per the contract.
+        let Some(names) = (unsafe { slice(categories, n_categories) }) else {
+            return null_arg(inst, F, "categories");
+        };
+        let mut cats = [Category::StatusError; 5];
+        let mut n = 0;
+        for &name in names {
+            // SAFETY: each element is null or a NUL-terminated string.
+            let Some(name) = (unsafe { c_str(name) }) else {
+                return null_arg(inst, F, "categories[i]");
+            };
+            match Category::from_name(&name) {
+                Some(cat) => {
+                    if !cats[..n].contains(&cat) {
+                        cats[n] = cat;
+                        n += 1;
+                    }
+                }
+                None => {
+                    return inst.error(format_args!("{F}: unknown log category '{name}'"));
+                }
+            }
+        }
+        inst.logger_mut()
+            .set_debug_logging(logging_on != 0, &cats[..n]);
+        OK
+    };
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::both(F, mask::ANY), body) }
+}
+
+pub unsafe fn instantiate<M: Model>(
+    instance_name: sys::fmi2String,
+    fmu_type: sys::fmi2Type,
+    fmu_guid: sys::fmi2String,
+    _fmu_resource_location: sys::fmi2String,
+    functions: *const sys::fmi2CallbackFunctions,
+    _visible: sys::fmi2Boolean,
+    logging_on: sys::fmi2Boolean,
+) -> Component {
+    const F: &str = "fmi2Instantiate";
+    if functions.is_null() || !functions.is_aligned() {
+        return ptr::null_mut();
+    }
+    // SAFETY: non-null, aligned, points to the master's callback struct.
+    let functions = unsafe { *functions };
+    let Some(logger) = functions.logger else {
+        return ptr::null_mut();
+    };
+    let env = functions.componentEnvironment;
+    let r = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: null or NUL-terminated per the contract.
+        let name = unsafe { c_str(instance_name) };
+        let err = |name: &str, args: std::fmt::Arguments<'_>| {
+            logging::log_error_raw(Some(logger), env, name, args);
+            ptr::null_mut()
+        };
+        let name = match name {
+            None => return err("", format_args!("{F}: instanceName is a null pointer")),
+            Some(n) if n.is_empty() => return err("", format_args!("{F}: instanceName is empty")),
+            Some(n) => n,
+        };
+        let ty = match fmu_type {
+            sys::fmi2Type_fmi2ModelExchange => FmuType::ModelExchange,
+            sys::fmi2Type_fmi2CoSimulation => FmuType::CoSimulation,
+            t => {
+                return err(
+                    &name,
+                    format_args!("{F}: fmuType {t} is neither ModelExchange nor CoSimulation"),
+                )
+            }
+        };
+        // SAFETY: null or NUL-terminated per the contract.
+        let Some(given) = (unsafe { c_str(fmu_guid) }) else {
+            return err(&name, format_args!("{F}: fmuGUID is a null pointer"));
+        };
+        let guid = table::guid::<M>();
+        if given != guid {
+            return err(
+                &name,
+                format_args!(
+                    "{F}: wrong GUID {given}; this is {} with GUID {guid} (the modelDescription.xml does not belong to this binary)",
+                    M::INFO.model_identifier
+                ),
+            );
+        }
+        let log = Logger::new(Some(logger), env, &name, logging_on != 0);
+        let guid_hash = table::fnv1a64(table::FNV_OFFSET, guid.as_bytes());
+        match Instance::<M>::new(log, ty, guid_hash) {
+            Ok(inst) => Box::into_raw(Box::new(inst)).cast(),
+            Err((log, msg)) => {
+                log.error(format_args!("{F}: {msg}"));
+                ptr::null_mut()
+            }
+        }
+    }));
+    r.unwrap_or_else(|payload| {
+        let msg = panic_message(payload.as_ref());
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            logging::log_error_raw(
+                Some(logger),
+                env,
+                "",
+                format_args!("{F}: internal error: {msg}"),
+            )
+        }));
+        ptr::null_mut()
+    })
+}
+
+pub unsafe fn free_instance<M: Model>(c: Component) {
+    if c.is_null() {
+        return;
+    }
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: `c` came from `Box::into_raw` in `instantiate` and is freed
+        // once, per the contract.
+        drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
+    }));
+}
+
+pub unsafe fn setup_experiment<M: Model>(
+    c: Component,
+    tolerance_defined: sys::fmi2Boolean,
+    tolerance: f64,
+    start_time: f64,
+    stop_time_defined: sys::fmi2Boolean,
+    stop_time: f64,
+) -> Status {
+    let body = |inst: &mut Instance<M>| {
+        inst.setup_experiment(
+            (tolerance_defined != 0).then_some(tolerance),
+            start_time,
+            (stop_time_defined != 0).then_some(stop_time),
+        )
+    };
+    // SAFETY: forwarded module contract.
+    unsafe {
+        call::<M>(
+            c,
+            Allowed::both("fmi2SetupExperiment", mask::INSTANTIATED),
+            body,
+        )
+    }
+}
+
+pub unsafe fn enter_initialization_mode<M: Model>(c: Component) -> Status {
+    let a = Allowed::both("fmi2EnterInitializationMode", mask::INSTANTIATED);
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, a, |i| i.enter_initialization_mode()) }
+}
+
+pub unsafe fn exit_initialization_mode<M: Model>(c: Component) -> Status {
+    let a = Allowed::both("fmi2ExitInitializationMode", mask::INIT);
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, a, |i| i.exit_initialization_mode()) }
+}
+
+pub unsafe fn terminate<M: Model>(c: Component) -> Status {
+    let a = Allowed::both("fmi2Terminate", mask::TERMINATE);
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, a, |i| i.terminate()) }
+}
+
+pub unsafe fn reset<M: Model>(c: Component) -> Status {
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::both("fmi2Reset", mask::ANY), |i| i.reset()) }
+}
+
+// ---- get/set ---------------------------------------------------------------
+
+macro_rules! getter {
+    ($fn_name:ident, $c_name:literal, $t:ty, $method:ident) => {
+        pub unsafe fn $fn_name<M: Model>(
+            c: Component,
+            vr: *const sys::fmi2ValueReference,
+            nvr: usize,
+            value: *mut $t,
+        ) -> Status {
+            let body = |inst: &mut Instance<M>| {
+                // SAFETY: `vr` has `nvr` elements per the contract.
+                let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
+                    return null_arg(inst, $c_name, "vr");
+                };
+                // SAFETY: `value` has `nvr` writable elements per the contract.
+                let Some(values) = (unsafe { slice_mut(value, nvr) }) else {
+                    return null_arg(inst, $c_name, "value");
+                };
+                inst.$method(vrs, values)
+            };
+            // SAFETY: forwarded module contract.
+            unsafe { call::<M>(c, Allowed::both($c_name, mask::GET), body) }
+        }
+    };
+}
+
+macro_rules! setter {
+    ($fn_name:ident, $c_name:literal, $t:ty, $method:ident) => {
+        pub unsafe fn $fn_name<M: Model>(
+            c: Component,
+            vr: *const sys::fmi2ValueReference,
+            nvr: usize,
+            value: *const $t,
+        ) -> Status {
+            let body = |inst: &mut Instance<M>| {
+                // SAFETY: `vr` has `nvr` elements per the contract.
+                let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
+                    return null_arg(inst, $c_name, "vr");
+                };
+                // SAFETY: `value` has `nvr` elements per the contract.
+                let Some(values) = (unsafe { slice(value, nvr) }) else {
+                    return null_arg(inst, $c_name, "value");
+                };
+                inst.$method(vrs, values)
+            };
+            // SAFETY: forwarded module contract.
+            unsafe { call::<M>(c, Allowed::both($c_name, mask::SET), body) }
+        }
+    };
+}
+
+getter!(get_real, "fmi2GetReal", sys::fmi2Real, get_real);
+getter!(get_integer, "fmi2GetInteger", sys::fmi2Integer, get_integer);
+setter!(set_real, "fmi2SetReal", sys::fmi2Real, set_real);
+setter!(set_integer, "fmi2SetInteger", sys::fmi2Integer, set_integer);
+
+macro_rules! no_such_type {
+    ($fn_name:ident, $c_name:literal, $ptr:ty, $mask:expr) => {
+        pub unsafe fn $fn_name<M: Model>(
+            c: Component,
+            vr: *const sys::fmi2ValueReference,
+            nvr: usize,
+            value: $ptr,
+        ) -> Status {
+            let body = |inst: &mut Instance<M>| {
+                // SAFETY: `vr` has `nvr` elements per the contract.
+                let Some(vrs) = (unsafe { slice(vr, nvr) }) else {
+                    return null_arg(inst, $c_name, "vr");
+                };
+                if nvr > 0 && value.is_null() {
+                    return null_arg(inst, $c_name, "value");
+                }
+                inst.no_such_type($c_name, vrs)
+            };
+            // SAFETY: forwarded module contract.
+            unsafe { call::<M>(c, Allowed::both($c_name, $mask), body) }
+        }
+    };
+}
+
+no_such_type!(
+    get_boolean,
+    "fmi2GetBoolean",
+    *mut sys::fmi2Boolean,
+    mask::GET
+);
+no_such_type!(get_string, "fmi2GetString", *mut sys::fmi2String, mask::GET);
+no_such_type!(
+    set_boolean,
+    "fmi2SetBoolean",
+    *const sys::fmi2Boolean,
+    mask::SET
+);
+no_such_type!(
+    set_string,
+    "fmi2SetString",
+    *const sys::fmi2String,
+    mask::SET
+);
+
+// ---- FMU state -------------------------------------------------------------
+
+/// The snapshot box behind `s`, `None` (logged) if it is not one of `M`'s.
+unsafe fn state_box<'a, M: Model>(
+    inst: &Instance<M>,
+    function: &str,
+    s: sys::fmi2FMUstate,
+) -> Result<&'a mut StateBox<M>, Status> {
+    if s.is_null() {
+        return Err(null_arg(inst, function, "FMUstate"));
+    }
+    let b = s.cast::<StateBox<M>>();
+    if !b.is_aligned() {
+        return Err(inst.error(format_args!(
+            "{function}: FMUstate is not a state of this FMU"
+        )));
+    }
+    // SAFETY: a non-null FMUstate handed back by the master was created by
+    // `get_fmu_state`/`de_serialize_fmu_state` per the contract; `tag` is the
+    // first field of the `repr(C)` box, so it is readable for any such box.
+    let b = unsafe { &mut *b };
+    if b.tag != inst.guid_hash {
+        return Err(inst.error(format_args!(
+            "{function}: FMUstate belongs to another model"
+        )));
+    }
+    Ok(b)
+}
+
+pub unsafe fn get_fmu_state<M: Model>(c: Component, fmu_state: *mut sys::fmi2FMUstate) -> Status {
+    const F: &str = "fmi2GetFMUstate";
+    let body = |inst: &mut Instance<M>| {
+        // SAFETY: `fmu_state` is writable per the contract.
+        let Some(slot) = (unsafe { out(fmu_state) }) else {
+            return null_arg(inst, F, "FMUstate");
+        };
+        if slot.is_null() {
+            let b = Box::new(StateBox {
+                tag: inst.guid_hash,
+                snapshot: inst.snapshot(),
+            });
+            *slot = Box::into_raw(b).cast();
+            return OK;
+        }
+        // SAFETY: a non-null `*slot` is an earlier state of this FMU.
+        match unsafe { state_box(inst, F, *slot) } {
+            Ok(b) => {
+                inst.snapshot_into(&mut b.snapshot);
+                OK
+            }
+            Err(s) => s,
+        }
+    };
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::both(F, mask::ANY), body) }
+}
+
+pub unsafe fn set_fmu_state<M: Model>(c: Component, fmu_state: sys::fmi2FMUstate) -> Status {
+    const F: &str = "fmi2SetFMUstate";
+    let body = |inst: &mut Instance<M>| {
+        // SAFETY: `fmu_state` is a state of this FMU per the contract.
+        let b = match unsafe { state_box(inst, F, fmu_state) } {
+            Ok(b) => b,
+            Err(s) => return s,
+        };
+        match inst.restore(&b.snapshot) {
+            Ok(()) => OK,
+            Err(msg) => inst.error(format_args!("{F}: {msg}")),
+        }
+    };
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::both(F, mask::ANY), body) }
+}
+
+pub unsafe fn free_fmu_state<M: Model>(c: Component, fmu_state: *mut sys::fmi2FMUstate) -> Status {
+    const F: &str = "fmi2FreeFMUstate";
+    let body = |inst: &mut Instance<M>| {
+        // SAFETY: `fmu_state` is writable per the contract.
+        let Some(slot) = (unsafe { out(fmu_state) }) else {
+            return null_arg(inst, F, "FMUstate");
+        };
+        if slot.is_null() {
+            return OK;
+        }
+        // SAFETY: a non-null `*slot` is a state of this FMU.
+        if let Err(s) = unsafe { state_box(inst, F, *slot) } {
+            return s;
+        }
+        // SAFETY: checked above to be a `StateBox<M>` made by `Box::into_raw`;
+        // the master frees it once, and the slot is cleared.
+        drop(unsafe { Box::from_raw(slot.cast::<StateBox<M>>()) });
+        *slot = ptr::null_mut();
+        OK
+    };
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::both(F, mask::ANY), body) }
+}
+
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: Component,
+    fmu_state: sys::fmi2FMUstate,
+    size: *mut usize,
+) -> Status {
+    const F: &str = "fmi2SerializedFMUstateSize";
+    let body = |inst: &mut Instance<M>| {
+        // SAFETY: `fmu_state` is a state of this FMU per the contract.
+        let b = match unsafe { state_box(inst, F, fmu_state) } {
+            Ok(b) => b,
+            Err(s) => return s,
+        };
+        // SAFETY: `size` is writable per the contract.
+        let Some(size) = (unsafe { out(size) }) else {
+            return null_arg(inst, F, "size");
+        };
+        match state::serialized_size(&b.snapshot) {
+            Ok(n) => {
+                *size = n;
+                OK
+            }
+            Err(msg) => inst.error(format_args!("{F}: {msg}")),
+        }
+    };
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::both(F, mask::ANY), body) }
+}
+
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: Component,
+    fmu_state: sys::fmi2FMUstate,
+    serialized_state: *mut sys::fmi2Byte,
+    size: usize,
+) -> Status {
+    const F: &str = "fmi2SerializeFMUstate";
+    let body = |inst: &mut Instance<M>| {
+        // SAFETY: `fmu_state` is a state of this FMU per the contract.
+        let b = match unsafe { state_box(inst, F, fmu_state) } {
+            Ok(b) => b,
+            Err(s) => return s,
+        };
+        let bytes = match state::serialize(&b.snapshot, inst.guid_hash) {
+            Ok(v) => v,
+            Err(msg) => return inst.error(format_args!("{F}: {msg}")),
+        };
+        if size < bytes.len() {
+            return inst.error(format_args!(
+                "{F}: the buffer has {size} bytes but the state needs {} (see fmi2SerializedFMUstateSize)",
+                bytes.len()
+            ));
+        }
+        // SAFETY: `serialized_state` has `size` writable bytes per the contract.
+        let Some(buf) = (unsafe { slice_mut(serialized_state.cast::<u8>(), size) }) else {
+            return null_arg(inst, F, "serializedState");
+        };
+        buf[..bytes.len()].copy_from_slice(&bytes);
+        OK
+    };
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::both(F, mask::ANY), body) }
+}
+
+pub unsafe fn de_serialize_fmu_state<M: Model>(
+    c: Component,
+    serialized_state: *const sys::fmi2Byte,
+    size: usize,
+    fmu_state: *mut sys::fmi2FMUstate,
+) -> Status {
+    const F: &str = "fmi2DeSerializeFMUstate";
+    let body = |inst: &mut Instance<M>| {
+        if serialized_state.is_null() {
+            return null_arg(inst, F, "serializedState");
+        }
+        // SAFETY: `serialized_state` has `size` bytes per the contract.
+        let Some(bytes) = (unsafe { slice(serialized_state.cast::<u8>(), size) }) else {
+            return null_arg(inst, F, "serializedState");
+        };
+        // SAFETY: `fmu_state` is writable per the contract.
+        let Some(slot) = (unsafe { out(fmu_state) }) else {
+            return null_arg(inst, F, "FMUstate");
+        };
+        let snapshot = match state::deserialize::<M>(bytes, inst.guid_hash) {
+            Ok(s) => s,
+            Err(msg) => return inst.error(format_args!("{F}: {msg}")),
+        };
+        if !state::state_fits(snapshot.state, inst.fmu_type) {
+            return inst.error(format_args!(
+                "{F}: the state was saved in state {} which a {:?} instance cannot have",
+                snapshot.state, inst.fmu_type
+            ));
+        }
+        if slot.is_null() {
+            let b = Box::new(StateBox {
+                tag: inst.guid_hash,
+                snapshot,
+            });
+            *slot = Box::into_raw(b).cast();
+            return OK;
+        }
+        // SAFETY: a non-null `*slot` is an earlier state of this FMU.
+        match unsafe { state_box(inst, F, *slot) } {
+            Ok(b) => {
+                b.snapshot = snapshot;
+                OK
+            }
+            Err(s) => s,
+        }
+    };
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::both(F, mask::ANY), body) }
+}
+
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn get_directional_derivative<M: Model>(
+    c: Component,
+    _v_unknown_ref: *const sys::fmi2ValueReference,
+    n_unknown: usize,
+    _v_known_ref: *const sys::fmi2ValueReference,
+    n_known: usize,
+    _dv_known: *const sys::fmi2Real,
+    _dv_unknown: *mut sys::fmi2Real,
+) -> Status {
+    const F: &str = "fmi2GetDirectionalDerivative";
+    let body = |inst: &mut Instance<M>| {
+        if n_unknown == 0 || n_known == 0 {
+            return OK;
+        }
+        inst.error(format_args!(
+            "{F}: not supported (providesDirectionalDerivative=\"false\")"
+        ))
+    };
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::both(F, mask::GET), body) }
+}
+
+// ---- Model Exchange --------------------------------------------------------
+
+pub unsafe fn enter_event_mode<M: Model>(c: Component) -> Status {
+    let a = Allowed::me("fmi2EnterEventMode", mask::EVENT | mask::CONT);
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, a, |i| i.enter_event_mode()) }
+}
+
+pub unsafe fn new_discrete_states<M: Model>(
+    c: Component,
+    event_info: *mut sys::fmi2EventInfo,
+) -> Status {
+    const F: &str = "fmi2NewDiscreteStates";
+    let body = |inst: &mut Instance<M>| {
+        // SAFETY: `event_info` is writable per the contract.
+        let Some(info) = (unsafe { out(event_info) }) else {
+            return null_arg(inst, F, "fmi2eventInfo");
+        };
+        match inst.new_discrete_states() {
+            Ok((changed, next)) => {
+                *info = sys::fmi2EventInfo {
+                    newDiscreteStatesNeeded: 0,
+                    terminateSimulation: 0,
+                    nominalsOfContinuousStatesChanged: 0,
+                    valuesOfContinuousStatesChanged: changed as sys::fmi2Boolean,
+                    nextEventTimeDefined: next.is_some() as sys::fmi2Boolean,
+                    nextEventTime: next.unwrap_or(0.0),
+                };
+                OK
+            }
+            Err(s) => s,
+        }
+    };
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::me(F, mask::EVENT), body) }
+}
+
+pub unsafe fn enter_continuous_time_mode<M: Model>(c: Component) -> Status {
+    let a = Allowed::me("fmi2EnterContinuousTimeMode", mask::EVENT);
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, a, |i| i.enter_continuous_time_mode()) }
+}
+
+pub unsafe fn completed_integrator_step<M: Model>(
+    c: Component,
+    _no_set_fmu_state_prior_to_current_point: sys::fmi2Boolean,
+    enter_event_mode: *mut sys::fmi2Boolean,
+    terminate_simulation: *mut sys::fmi2Boolean,
+) -> Status {
+    const F: &str = "fmi2CompletedIntegratorStep";
+    let body = |inst: &mut Instance<M>| {
+        // SAFETY: both pointers are writable per the contract.
+        let (Some(e), Some(t)) = (unsafe { out(enter_event_mode) }, unsafe {
+            out(terminate_simulation)
+        }) else {
+            return null_arg(inst, F, "enterEventMode/terminateSimulation");
+        };
+        *e = 0;
+        *t = 0;
+        OK
+    };
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::me(F, mask::CONT), body) }
+}
+
+pub unsafe fn set_time<M: Model>(c: Component, time: f64) -> Status {
+    let a = Allowed::me("fmi2SetTime", mask::EVENT | mask::CONT);
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, a, |i| i.set_time(time)) }
+}
+
+pub unsafe fn set_continuous_states<M: Model>(c: Component, x: *const f64, nx: usize) -> Status {
+    const F: &str = "fmi2SetContinuousStates";
+    let body = |inst: &mut Instance<M>| {
+        // SAFETY: `x` has `nx` elements per the contract.
+        let Some(x) = (unsafe { slice(x, nx) }) else {
+            return null_arg(inst, F, "x");
+        };
+        inst.set_continuous_states(x)
+    };
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::me(F, mask::CONT), body) }
+}
+
+macro_rules! me_getter {
+    ($fn_name:ident, $c_name:literal, $mask:expr, $method:ident) => {
+        pub unsafe fn $fn_name<M: Model>(c: Component, x: *mut f64, n: usize) -> Status {
+            let body = |inst: &mut Instance<M>| {
+                // SAFETY: `x` has `n` writable elements per the contract.
+                let Some(x) = (unsafe { slice_mut(x, n) }) else {
+                    return null_arg(inst, $c_name, "array");
+                };
+                inst.$method(x)
+            };
+            // SAFETY: forwarded module contract.
+            unsafe { call::<M>(c, Allowed::me($c_name, $mask), body) }
+        }
+    };
+}
+
+me_getter!(
+    get_derivatives,
+    "fmi2GetDerivatives",
+    mask::ME_GET,
+    get_derivatives
+);
+me_getter!(
+    get_event_indicators,
+    "fmi2GetEventIndicators",
+    mask::ME_GET,
+    get_event_indicators
+);
+me_getter!(
+    get_continuous_states,
+    "fmi2GetContinuousStates",
+    mask::ME_GET,
+    get_continuous_states
+);
+me_getter!(
+    get_nominals_of_continuous_states,
+    "fmi2GetNominalsOfContinuousStates",
+    mask::ME_NOMINALS,
+    get_nominals
+);
+
+// ---- Co-Simulation ---------------------------------------------------------
+
+pub unsafe fn set_real_input_derivatives<M: Model>(
+    c: Component,
+    _vr: *const sys::fmi2ValueReference,
+    nvr: usize,
+    _order: *const sys::fmi2Integer,
+    _value: *const sys::fmi2Real,
+) -> Status {
+    const F: &str = "fmi2SetRealInputDerivatives";
+    let body = |inst: &mut Instance<M>| {
+        if nvr == 0 {
+            return OK;
+        }
+        inst.error(format_args!(
+            "{F}: not supported (canInterpolateInputs=\"false\")"
+        ))
+    };
+    let m = mask::INSTANTIATED | mask::INIT | mask::STEP;
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::cs(F, m), body) }
+}
+
+pub unsafe fn get_real_output_derivatives<M: Model>(
+    c: Component,
+    _vr: *const sys::fmi2ValueReference,
+    nvr: usize,
+    _order: *const sys::fmi2Integer,
+    _value: *mut sys::fmi2Real,
+) -> Status {
+    const F: &str = "fmi2GetRealOutputDerivatives";
+    let body = |inst: &mut Instance<M>| {
+        if nvr == 0 {
+            return OK;
+        }
+        inst.error(format_args!(
+            "{F}: not supported (maxOutputDerivativeOrder=\"0\")"
+        ))
+    };
+    let m = mask::STEP | mask::TERMINATED | mask::ERROR;
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, Allowed::cs(F, m), body) }
+}
+
+pub unsafe fn do_step<M: Model>(
+    c: Component,
+    current_communication_point: f64,
+    communication_step_size: f64,
+    _no_set_fmu_state_prior_to_current_point: sys::fmi2Boolean,
+) -> Status {
+    let a = Allowed::cs("fmi2DoStep", mask::STEP);
+    // SAFETY: forwarded module contract.
+    unsafe {
+        call::<M>(c, a, |i| {
+            i.do_step(current_communication_point, communication_step_size)
+        })
+    }
+}
+
+pub unsafe fn cancel_step<M: Model>(c: Component) -> Status {
+    // fmi2DoStep never returns fmi2Pending, so there is never a step to cancel.
+    let a = Allowed::cs("fmi2CancelStep", mask::NONE);
+    // SAFETY: forwarded module contract.
+    unsafe { call::<M>(c, a, |_| ERROR) }
+}
+
+fn status_discard<M: Model>(
+    inst: &Instance<M>,
+    function: &str,
+    kind: sys::fmi2StatusKind,
+) -> Status {
+    inst.logger().log(
+        DISCARD,
+        Category::StatusDiscard,
+        format_args!("{function}: status kind {kind} is not available (fmi2DoStep is synchronous)"),
+    );
+    DISCARD
+}
+
+macro_rules! status_getter {
+    ($fn_name:ident, $c_name:literal, $t:ty, |$inst:ident, $kind:ident, $v:ident| $body:expr) => {
+        pub unsafe fn $fn_name<M: Model>(
+            c: Component,
+            s: sys::fmi2StatusKind,
+            value: *mut $t,
+        ) -> Status {
+            let body = |$inst: &mut Instance<M>| {
+                // SAFETY: `value` is writable per the contract.
+                let Some($v) = (unsafe { out(value) }) else {
+                    return null_arg($inst, $c_name, "value");
+                };
+                let $kind = s;
+                $body
+            };
+            // SAFETY: forwarded module contract.
+            unsafe { call::<M>(c, Allowed::cs($c_name, mask::CS_STATUS), body) }
+        }
+    };
+}
+
+status_getter!(
+    get_status,
+    "fmi2GetStatus",
+    sys::fmi2Status,
+    |inst, kind, _v| { status_discard(inst, "fmi2GetStatus", kind) }
+);
+status_getter!(
+    get_real_status,
+    "fmi2GetRealStatus",
+    sys::fmi2Real,
+    |inst, kind, v| {
+        if kind == sys::fmi2StatusKind_fmi2LastSuccessfulTime {
+            *v = inst.time();
+            OK
+        } else {
+            status_discard(inst, "fmi2GetRealStatus", kind)
+        }
+    }
+);
+status_getter!(
+    get_integer_status,
+    "fmi2GetIntegerStatus",
+    sys::fmi2Integer,
+    |inst, kind, _v| { status_discard(inst, "fmi2GetIntegerStatus", kind) }
+);
+status_getter!(
+    get_boolean_status,
+    "fmi2GetBooleanStatus",
+    sys::fmi2Boolean,
+    |inst, kind, v| {
+        if kind == sys::fmi2StatusKind_fmi2Terminated {
+            *v = 0;
+            OK
+        } else {
+            status_discard(inst, "fmi2GetBooleanStatus", kind)
+        }
+    }
+);
+status_getter!(
+    get_string_status,
+    "fmi2GetStringStatus",
+    sys::fmi2String,
+    |inst, kind, _v| { status_discard(inst, "fmi2GetStringStatus", kind) }
+);
+
+// ---- packager ----------------------------------------------------------------
+
+/// `M`'s modelDescription.xml as a C string; `None` if generation panicked
+/// (an invalid table; the panic message went to stderr).
+pub fn model_description_cstring<M: Model>() -> Option<CString> {
+    catch_unwind(xml::model_description::<M>)
+        .ok()
+        .and_then(|s| CString::new(s).ok())
+}
+
+/// Emit every FMI 2.0 C symbol for the model type `$model`, plus
+/// `fmi2_layer_model_description() -> *const c_char` (the modelDescription.xml,
+/// NUL-terminated, owned by the library; null if the table is invalid).
+/// Invoke once, at the root of an FMU crate built as a `cdylib`.
+#[macro_export]
+macro_rules! export_fmu {
+    ($model:ty) => {
+        $crate::__export_fmu_fns! { $model;
+            fmi2SetDebugLogging => set_debug_logging(c: $crate::sys::fmi2Component, logging_on: $crate::sys::fmi2Boolean, n: usize, categories: *const $crate::sys::fmi2String) -> $crate::sys::fmi2Status;
+            fmi2Instantiate => instantiate(name: $crate::sys::fmi2String, ty: $crate::sys::fmi2Type, guid: $crate::sys::fmi2String, resources: $crate::sys::fmi2String, functions: *const $crate::sys::fmi2CallbackFunctions, visible: $crate::sys::fmi2Boolean, logging_on: $crate::sys::fmi2Boolean) -> $crate::sys::fmi2Component;
+            fmi2FreeInstance => free_instance(c: $crate::sys::fmi2Component) -> ();
+            fmi2SetupExperiment => setup_experiment(c: $crate::sys::fmi2Component, tol_defined: $crate::sys::fmi2Boolean, tol: f64, start: f64, stop_defined: $crate::sys::fmi2Boolean, stop: f64) -> $crate::sys::fmi2Status;
+            fmi2EnterInitializationMode => enter_initialization_mode(c: $crate::sys::fmi2Component) -> $crate::sys::fmi2Status;
+            fmi2ExitInitializationMode => exit_initialization_mode(c: $crate::sys::fmi2Component) -> $crate::sys::fmi2Status;
+            fmi2Terminate => terminate(c: $crate::sys::fmi2Component) -> $crate::sys::fmi2Status;
+            fmi2Reset => reset(c: $crate::sys::fmi2Component) -> $crate::sys::fmi2Status;
+            fmi2GetReal => get_real(c: $crate::sys::fmi2Component, vr: *const u32, nvr: usize, value: *mut f64) -> $crate::sys::fmi2Status;
+            fmi2GetInteger => get_integer(c: $crate::sys::fmi2Component, vr: *const u32, nvr: usize, value: *mut $crate::sys::fmi2Integer) -> $crate::sys::fmi2Status;
+            fmi2GetBoolean => get_boolean(c: $crate::sys::fmi2Component, vr: *const u32, nvr: usize, value: *mut $crate::sys::fmi2Boolean) -> $crate::sys::fmi2Status;
+            fmi2GetString => get_string(c: $crate::sys::fmi2Component, vr: *const u32, nvr: usize, value: *mut $crate::sys::fmi2String) -> $crate::sys::fmi2Status;
+            fmi2SetReal => set_real(c: $crate::sys::fmi2Component, vr: *const u32, nvr: usize, value: *const f64) -> $crate::sys::fmi2Status;
+            fmi2SetInteger => set_integer(c: $crate::sys::fmi2Component, vr: *const u32, nvr: usize, value: *const $crate::sys::fmi2Integer) -> $crate::sys::fmi2Status;
+            fmi2SetBoolean => set_boolean(c: $crate::sys::fmi2Component, vr: *const u32, nvr: usize, value: *const $crate::sys::fmi2Boolean) -> $crate::sys::fmi2Status;
+            fmi2SetString => set_string(c: $crate::sys::fmi2Component, vr: *const u32, nvr: usize, value: *const $crate::sys::fmi2String) -> $crate::sys::fmi2Status;
+            fmi2GetFMUstate => get_fmu_state(c: $crate::sys::fmi2Component, s: *mut $crate::sys::fmi2FMUstate) -> $crate::sys::fmi2Status;
+            fmi2SetFMUstate => set_fmu_state(c: $crate::sys::fmi2Component, s: $crate::sys::fmi2FMUstate) -> $crate::sys::fmi2Status;
+            fmi2FreeFMUstate => free_fmu_state(c: $crate::sys::fmi2Component, s: *mut $crate::sys::fmi2FMUstate) -> $crate::sys::fmi2Status;
+            fmi2SerializedFMUstateSize => serialized_fmu_state_size(c: $crate::sys::fmi2Component, s: $crate::sys::fmi2FMUstate, size: *mut usize) -> $crate::sys::fmi2Status;
+            fmi2SerializeFMUstate => serialize_fmu_state(c: $crate::sys::fmi2Component, s: $crate::sys::fmi2FMUstate, bytes: *mut $crate::sys::fmi2Byte, size: usize) -> $crate::sys::fmi2Status;
+            fmi2DeSerializeFMUstate => de_serialize_fmu_state(c: $crate::sys::fmi2Component, bytes: *const $crate::sys::fmi2Byte, size: usize, s: *mut $crate::sys::fmi2FMUstate) -> $crate::sys::fmi2Status;
+            fmi2GetDirectionalDerivative => get_directional_derivative(c: $crate::sys::fmi2Component, vu: *const u32, nu: usize, vk: *const u32, nk: usize, dvk: *const f64, dvu: *mut f64) -> $crate::sys::fmi2Status;
+            fmi2EnterEventMode => enter_event_mode(c: $crate::sys::fmi2Component) -> $crate::sys::fmi2Status;
+            fmi2NewDiscreteStates => new_discrete_states(c: $crate::sys::fmi2Component, info: *mut $crate::sys::fmi2EventInfo) -> $crate::sys::fmi2Status;
+            fmi2EnterContinuousTimeMode => enter_continuous_time_mode(c: $crate::sys::fmi2Component) -> $crate::sys::fmi2Status;
+            fmi2CompletedIntegratorStep => completed_integrator_step(c: $crate::sys::fmi2Component, no_set_prior: $crate::sys::fmi2Boolean, enter_event_mode: *mut $crate::sys::fmi2Boolean, terminate: *mut $crate::sys::fmi2Boolean) -> $crate::sys::fmi2Status;
+            fmi2SetTime => set_time(c: $crate::sys::fmi2Component, t: f64) -> $crate::sys::fmi2Status;
+            fmi2SetContinuousStates => set_continuous_states(c: $crate::sys::fmi2Component, x: *const f64, nx: usize) -> $crate::sys::fmi2Status;
+            fmi2GetDerivatives => get_derivatives(c: $crate::sys::fmi2Component, dx: *mut f64, nx: usize) -> $crate::sys::fmi2Status;
+            fmi2GetEventIndicators => get_event_indicators(c: $crate::sys::fmi2Component, z: *mut f64, ni: usize) -> $crate::sys::fmi2Status;
+            fmi2GetContinuousStates => get_continuous_states(c: $crate::sys::fmi2Component, x: *mut f64, nx: usize) -> $crate::sys::fmi2Status;
+            fmi2GetNominalsOfContinuousStates => get_nominals_of_continuous_states(c: $crate::sys::fmi2Component, x: *mut f64, nx: usize) -> $crate::sys::fmi2Status;
+            fmi2SetRealInputDerivatives => set_real_input_derivatives(c: $crate::sys::fmi2Component, vr: *const u32, nvr: usize, order: *const $crate::sys::fmi2Integer, value: *const f64) -> $crate::sys::fmi2Status;
+            fmi2GetRealOutputDerivatives => get_real_output_derivatives(c: $crate::sys::fmi2Component, vr: *const u32, nvr: usize, order: *const $crate::sys::fmi2Integer, value: *mut f64) -> $crate::sys::fmi2Status;
+            fmi2DoStep => do_step(c: $crate::sys::fmi2Component, t: f64, h: f64, no_set_prior: $crate::sys::fmi2Boolean) -> $crate::sys::fmi2Status;
+            fmi2CancelStep => cancel_step(c: $crate::sys::fmi2Component) -> $crate::sys::fmi2Status;
+            fmi2GetStatus => get_status(c: $crate::sys::fmi2Component, s: $crate::sys::fmi2StatusKind, value: *mut $crate::sys::fmi2Status) -> $crate::sys::fmi2Status;
+            fmi2GetRealStatus => get_real_status(c: $crate::sys::fmi2Component, s: $crate::sys::fmi2StatusKind, value: *mut f64) -> $crate::sys::fmi2Status;
+            fmi2GetIntegerStatus => get_integer_status(c: $crate::sys::fmi2Component, s: $crate::sys::fmi2StatusKind, value: *mut $crate::sys::fmi2Integer) -> $crate::sys::fmi2Status;
+            fmi2GetBooleanStatus => get_boolean_status(c: $crate::sys::fmi2Component, s: $crate::sys::fmi2StatusKind, value: *mut $crate::sys::fmi2Boolean) -> $crate::sys::fmi2Status;
+            fmi2GetStringStatus => get_string_status(c: $crate::sys::fmi2Component, s: $crate::sys::fmi2StatusKind, value: *mut $crate::sys::fmi2String) -> $crate::sys::fmi2Status;
+        }
+
+        /// FMI 2.0: the platform of the types ("default").
+        #[no_mangle]
+        pub extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {
+            $crate::export::get_types_platform()
+        }
+
+        /// FMI 2.0: the version of the header files ("2.0").
+        #[no_mangle]
+        pub extern "C" fn fmi2GetVersion() -> *const ::std::ffi::c_char {
+            $crate::export::get_version()
+        }
+
+        /// The generated modelDescription.xml (for the packager), NUL-terminated
+        /// and owned by the library; null if the variable table is invalid.
+        #[no_mangle]
+        pub extern "C" fn fmi2_layer_model_description() -> *const ::std::ffi::c_char {
+            static XML: ::std::sync::OnceLock<::std::option::Option<::std::ffi::CString>> =
+                ::std::sync::OnceLock::new();
+            XML.get_or_init($crate::export::model_description_cstring::<$model>)
+                .as_ref()
+                .map_or(::std::ptr::null(), |s| s.as_ptr())
+        }
+    };
+}
+
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __export_fmu_fns {
+    ($model:ty; $($c_name:ident => $fn_name:ident($($arg:ident: $t:ty),*) -> $ret:ty;)*) => {
+        $(
+            /// FMI 2.0 entry point generated by `fmi2_layer::export_fmu!`.
+            ///
+            /// # Safety
+            /// The FMI 2.0 contract of this function.
+            #[no_mangle]
+            #[allow(non_snake_case, clippy::too_many_arguments)]
+            pub unsafe extern "C" fn $c_name($($arg: $t),*) -> $ret {
+                // SAFETY: the caller upholds the FMI 2.0 contract, which is the
+                // contract of the forwarded function.
+                unsafe { $crate::export::$fn_name::<$model>($($arg),*) }
+            }
+        )*
+    };
+}

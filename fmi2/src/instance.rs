@@ -1,0 +1,653 @@
+//! One FMU instance: the FMI 2.0 state machine around a [`Model`], and every
+//! FMI operation as safe Rust over slices (the C ABI lives in `export`).
+
+use std::fmt;
+
+use fmi_sys::fmi2 as sys;
+use serde::{Deserialize, Serialize};
+
+use crate::logging::{Category, Logger};
+use crate::model::{
+    Causality, Initial, Model, ModelError, ValueReference, VarType, Variability, Variable,
+};
+use crate::table;
+
+/// An FMI status code.
+pub type Status = sys::fmi2Status;
+pub const OK: Status = sys::fmi2Status_fmi2OK;
+pub const DISCARD: Status = sys::fmi2Status_fmi2Discard;
+pub const ERROR: Status = sys::fmi2Status_fmi2Error;
+
+/// The states of the FMI 2.0 state machines for Co-Simulation and Model
+/// Exchange that a synchronous FMU can be in (no StepInProgress/StepFailed/
+/// StepCanceled: fmi2DoStep never returns fmi2Pending or fmi2Discard).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum State {
+    Instantiated = 0,
+    InitializationMode = 1,
+    /// Co-Simulation only.
+    StepComplete = 2,
+    /// Model Exchange only.
+    EventMode = 3,
+    /// Model Exchange only.
+    ContinuousTimeMode = 4,
+    Terminated = 5,
+    Error = 6,
+}
+
+impl State {
+    pub const fn bit(self) -> u8 {
+        1 << self as u8
+    }
+}
+
+impl fmt::Display for State {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Debug::fmt(self, f)
+    }
+}
+
+/// Bit masks of the states in which a function may be called (FMI 2.0
+/// sections 3.2.3 and 4.2.4), one per interface type.
+pub mod mask {
+    use super::State as S;
+    pub const INSTANTIATED: u8 = S::Instantiated.bit();
+    pub const INIT: u8 = S::InitializationMode.bit();
+    pub const STEP: u8 = S::StepComplete.bit();
+    pub const EVENT: u8 = S::EventMode.bit();
+    pub const CONT: u8 = S::ContinuousTimeMode.bit();
+    pub const TERMINATED: u8 = S::Terminated.bit();
+    pub const ERROR: u8 = S::Error.bit();
+    pub const NONE: u8 = 0;
+    pub const ANY: u8 = INSTANTIATED | INIT | STEP | EVENT | CONT | TERMINATED | ERROR;
+    /// fmi2GetReal & co.
+    pub const GET: u8 = INIT | STEP | EVENT | CONT | TERMINATED | ERROR;
+    /// fmi2SetReal & co.
+    pub const SET: u8 = INSTANTIATED | INIT | STEP | EVENT | CONT;
+    /// fmi2Terminate.
+    pub const TERMINATE: u8 = STEP | EVENT | CONT;
+    /// fmi2GetContinuousStates, fmi2GetDerivatives, fmi2GetEventIndicators.
+    pub const ME_GET: u8 = INIT | EVENT | CONT | TERMINATED | ERROR;
+    /// fmi2GetNominalsOfContinuousStates.
+    pub const ME_NOMINALS: u8 = INSTANTIATED | EVENT | CONT | TERMINATED | ERROR;
+    /// fmi2GetStatus & co.
+    pub const CS_STATUS: u8 = STEP | TERMINATED;
+}
+
+/// Where a function may be called: a mask for a Co-Simulation instance and
+/// one for a Model Exchange instance.
+#[derive(Clone, Copy)]
+pub struct Allowed {
+    pub name: &'static str,
+    pub cs: u8,
+    pub me: u8,
+}
+
+impl Allowed {
+    pub const fn both(name: &'static str, m: u8) -> Allowed {
+        Allowed { name, cs: m, me: m }
+    }
+    pub const fn cs(name: &'static str, m: u8) -> Allowed {
+        Allowed { name, cs: m, me: 0 }
+    }
+    pub const fn me(name: &'static str, m: u8) -> Allowed {
+        Allowed { name, cs: 0, me: m }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum FmuType {
+    ModelExchange,
+    CoSimulation,
+}
+
+/// Relative tolerance on time comparisons.
+fn time_eps(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+/// One FMU instance.
+pub struct Instance<M: Model> {
+    pub(crate) log: Logger,
+    pub(crate) fmu_type: FmuType,
+    pub(crate) state: State,
+    pub(crate) time: f64,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) tolerance: Option<f64>,
+    pub(crate) model: M,
+    /// FNV-1a-64 of the model's GUID, tags serialized FMU states.
+    pub(crate) guid_hash: u64,
+}
+
+/// A fresh model with every applicable table start applied.
+fn fresh_model<M: Model>() -> Result<M, String> {
+    let mut model = M::new();
+    for v in M::INFO.variables {
+        if !table::has_applied_start(v) {
+            continue;
+        }
+        let Some(start) = v.start else { continue };
+        let r = match v.var_type {
+            VarType::Real => model.set_real(v.value_reference, start),
+            VarType::Integer => model.set_integer(v.value_reference, start as i32),
+        };
+        if let Err(e) = r {
+            return Err(format!(
+                "cannot apply the start value {start} of '{}': {e}",
+                v.name
+            ));
+        }
+    }
+    Ok(model)
+}
+
+impl<M: Model> Instance<M> {
+    /// A just-instantiated instance (fmi2Instantiate after its argument checks).
+    pub fn new(log: Logger, fmu_type: FmuType, guid_hash: u64) -> Result<Self, (Logger, String)> {
+        match fresh_model::<M>() {
+            Ok(model) => Ok(Instance {
+                log,
+                fmu_type,
+                state: State::Instantiated,
+                time: 0.0,
+                start_time: 0.0,
+                stop_time: None,
+                tolerance: None,
+                model,
+                guid_hash,
+            }),
+            Err(msg) => Err((log, msg)),
+        }
+    }
+
+    pub fn state(&self) -> State {
+        self.state
+    }
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    pub fn fmu_type(&self) -> FmuType {
+        self.fmu_type
+    }
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+    pub fn logger(&self) -> &Logger {
+        &self.log
+    }
+    pub fn logger_mut(&mut self) -> &mut Logger {
+        &mut self.log
+    }
+
+    /// Log an error (always delivered).
+    pub fn error(&self, args: fmt::Arguments<'_>) -> Status {
+        self.log.error(args);
+        ERROR
+    }
+
+    /// Log an error and go to the Error state.
+    pub fn fail(&mut self, args: fmt::Arguments<'_>) -> Status {
+        self.state = State::Error;
+        self.log.error(args);
+        ERROR
+    }
+
+    /// The state-machine check at the top of every function: one bit test on
+    /// the success path.
+    #[inline]
+    pub fn allowed(&self, a: Allowed) -> bool {
+        let m = match self.fmu_type {
+            FmuType::CoSimulation => a.cs,
+            FmuType::ModelExchange => a.me,
+        };
+        if m & self.state.bit() != 0 {
+            if self.log.enabled(Category::Calls) {
+                self.log.debug(Category::Calls, format_args!("{}", a.name));
+            }
+            return true;
+        }
+        self.log.error(format_args!(
+            "{} must not be called in state {} of a {:?} instance",
+            a.name, self.state, self.fmu_type
+        ));
+        false
+    }
+
+    fn events(&self, args: fmt::Arguments<'_>) {
+        if self.log.enabled(Category::Events) {
+            self.log.debug(Category::Events, args);
+        }
+    }
+
+    // ---- common ---------------------------------------------------------
+
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Status {
+        if !start.is_finite() {
+            return self.error(format_args!(
+                "fmi2SetupExperiment: startTime {start} is not finite"
+            ));
+        }
+        if let Some(stop) = stop {
+            if !stop.is_finite() || stop < start {
+                return self.error(format_args!(
+                    "fmi2SetupExperiment: stopTime {stop} is not a finite time >= startTime {start}"
+                ));
+            }
+        }
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0) {
+                return self.error(format_args!(
+                    "fmi2SetupExperiment: tolerance {tol} is not > 0"
+                ));
+            }
+        }
+        self.tolerance = tolerance;
+        self.start_time = start;
+        self.stop_time = stop;
+        self.time = start;
+        OK
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        self.state = State::InitializationMode;
+        OK
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        let backup = self.model.clone();
+        if let Err(e) = self.model.exit_initialization(self.time) {
+            self.model = backup;
+            return self.error(format_args!(
+                "fmi2ExitInitializationMode: {e}; the instance stays in InitializationMode"
+            ));
+        }
+        self.state = match self.fmu_type {
+            FmuType::CoSimulation => State::StepComplete,
+            FmuType::ModelExchange => State::EventMode,
+        };
+        self.events(format_args!(
+            "initialized at t = {}, now in {}",
+            self.time, self.state
+        ));
+        OK
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        self.state = State::Terminated;
+        OK
+    }
+
+    pub fn reset(&mut self) -> Status {
+        match fresh_model::<M>() {
+            Ok(model) => {
+                self.model = model;
+                self.state = State::Instantiated;
+                self.time = 0.0;
+                self.start_time = 0.0;
+                self.stop_time = None;
+                self.tolerance = None;
+                OK
+            }
+            Err(msg) => self.fail(format_args!("fmi2Reset: {msg}")),
+        }
+    }
+
+    // ---- get/set ----------------------------------------------------------
+
+    /// The table row of `vr` if it has type `ty`, else log and `Err(ERROR)`.
+    fn var(
+        &self,
+        function: &str,
+        vr: ValueReference,
+        ty: VarType,
+    ) -> Result<&'static Variable, Status> {
+        match table::find::<M>(vr) {
+            Some(v) if v.var_type == ty => Ok(v),
+            Some(v) => Err(self.error(format_args!(
+                "{function}: value reference {vr} ('{}') is a {:?} variable, not {ty:?}",
+                v.name, v.var_type
+            ))),
+            None => Err(self.error(format_args!("{function}: unknown value reference {vr}"))),
+        }
+    }
+
+    /// Whether `v` may be set in the current state (FMI 2.0 sections 3.2.3
+    /// and 4.2.4); the reason if not.
+    fn settable(&self, v: &Variable) -> Result<(), &'static str> {
+        use Causality as C;
+        if v.variability == Variability::Constant {
+            return Err("is a constant and cannot be set");
+        }
+        match self.state {
+            State::Instantiated | State::InitializationMode => match v.causality {
+                C::Parameter | C::Input => Ok(()),
+                C::Local
+                    if matches!(
+                        table::effective_initial(v),
+                        Some(Initial::Exact | Initial::Approx)
+                    ) =>
+                {
+                    Ok(())
+                }
+                C::Local => Err("is a calculated local variable and cannot be set"),
+                C::CalculatedParameter => Err("is a calculated parameter and cannot be set"),
+                C::Output => Err("is an output and cannot be set"),
+                C::Independent => Err("is the independent variable and cannot be set"),
+            },
+            State::StepComplete | State::EventMode => match (v.causality, v.variability) {
+                (C::Input, _) | (C::Parameter, Variability::Tunable) => Ok(()),
+                (C::Parameter, _) => Err("is fixed and cannot be set after initialization"),
+                (C::CalculatedParameter, _) => Err("is a calculated parameter and cannot be set"),
+                (C::Output, _) => Err("is an output and cannot be set"),
+                _ => Err("cannot be set after initialization"),
+            },
+            State::ContinuousTimeMode => match (v.causality, v.variability) {
+                (C::Input, Variability::Continuous) => Ok(()),
+                (C::Input, _) => Err("is a discrete input and can only be set in EventMode"),
+                (C::Parameter, Variability::Tunable) => {
+                    Err("is a tunable parameter and can only be set in EventMode")
+                }
+                (C::Parameter, _) => Err("is fixed and cannot be set after initialization"),
+                (C::Output, _) => Err("is an output and cannot be set"),
+                _ => Err("cannot be set in ContinuousTimeMode"),
+            },
+            State::Terminated | State::Error => Err("cannot be set in this state"),
+        }
+    }
+
+    /// Common validation of one element to set.
+    fn check_set(&self, function: &str, v: &Variable, value: f64) -> Result<(), Status> {
+        if let Err(why) = self.settable(v) {
+            return Err(self.error(format_args!(
+                "{function}: '{}' (vr {}) {why} (state {})",
+                v.name, v.value_reference, self.state
+            )));
+        }
+        if !value.is_finite() {
+            return Err(self.error(format_args!(
+                "{function}: value {value} for '{}' (vr {}) is not finite",
+                v.name, v.value_reference
+            )));
+        }
+        if v.min.is_some_and(|lo| value < lo) || v.max.is_some_and(|hi| value > hi) {
+            return Err(self.error(format_args!(
+                "{function}: value {value} for '{}' (vr {}) is outside [{}, {}]",
+                v.name,
+                v.value_reference,
+                v.min.unwrap_or(f64::NEG_INFINITY),
+                v.max.unwrap_or(f64::INFINITY)
+            )));
+        }
+        Ok(())
+    }
+
+    fn model_error(&self, function: &str, e: &ModelError) -> Status {
+        self.error(format_args!("{function}: {e}"))
+    }
+
+    /// fmi2GetReal. On an error the elements before the offending one are
+    /// written, the rest are left as they were; a non-finite model value is
+    /// never handed out.
+    pub fn get_real(&mut self, vrs: &[ValueReference], values: &mut [f64]) -> Status {
+        const F: &str = "fmi2GetReal";
+        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+            let v = match self.var(F, vr, VarType::Real) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            match self.model.get_real(vr) {
+                Ok(x) if x.is_finite() => *out = x,
+                Ok(x) => {
+                    return self.error(format_args!(
+                        "{F}: '{}' (vr {vr}) evaluated to the non-finite value {x}",
+                        v.name
+                    ))
+                }
+                Err(e) => return self.model_error(F, &e),
+            }
+        }
+        OK
+    }
+
+    pub fn get_integer(&mut self, vrs: &[ValueReference], values: &mut [i32]) -> Status {
+        const F: &str = "fmi2GetInteger";
+        for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+            if let Err(s) = self.var(F, vr, VarType::Integer) {
+                return s;
+            }
+            match self.model.get_integer(vr) {
+                Ok(x) => *out = x,
+                Err(e) => return self.model_error(F, &e),
+            }
+        }
+        OK
+    }
+
+    /// fmi2SetReal: the whole array is validated first, then applied, so a
+    /// rejected call changes nothing.
+    pub fn set_real(&mut self, vrs: &[ValueReference], values: &[f64]) -> Status {
+        const F: &str = "fmi2SetReal";
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = match self.var(F, vr, VarType::Real) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            if let Err(s) = self.check_set(F, v, x) {
+                return s;
+            }
+            if let Err(e) = self.model.check_real(vr, x) {
+                return self.model_error(F, &e);
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            if let Err(e) = self.model.set_real(vr, x) {
+                return self.model_error(F, &e);
+            }
+        }
+        OK
+    }
+
+    pub fn set_integer(&mut self, vrs: &[ValueReference], values: &[i32]) -> Status {
+        const F: &str = "fmi2SetInteger";
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = match self.var(F, vr, VarType::Integer) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            if let Err(s) = self.check_set(F, v, x as f64) {
+                return s;
+            }
+            if let Err(e) = self.model.check_integer(vr, x) {
+                return self.model_error(F, &e);
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(values) {
+            if let Err(e) = self.model.set_integer(vr, x) {
+                return self.model_error(F, &e);
+            }
+        }
+        OK
+    }
+
+    /// fmi2Get/SetBoolean/String: the models have no such variables.
+    pub fn no_such_type(&self, function: &str, vrs: &[ValueReference]) -> Status {
+        match vrs.first() {
+            None => OK,
+            Some(&vr) => match table::find::<M>(vr) {
+                Some(v) => self.error(format_args!(
+                    "{function}: value reference {vr} ('{}') is a {:?} variable",
+                    v.name, v.var_type
+                )),
+                None => self.error(format_args!("{function}: unknown value reference {vr}")),
+            },
+        }
+    }
+
+    // ---- Co-Simulation ----------------------------------------------------
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        const F: &str = "fmi2DoStep";
+        if !(h.is_finite() && h > 0.0) {
+            return self.error(format_args!("{F}: communicationStepSize {h} is not > 0"));
+        }
+        if !t.is_finite() || (t - self.time).abs() > time_eps(t) {
+            return self.error(format_args!(
+                "{F}: currentCommunicationPoint {t} does not match the FMU time {}",
+                self.time
+            ));
+        }
+        if let Some(stop) = self.stop_time {
+            if t + h > stop + time_eps(stop) {
+                return self.error(format_args!(
+                    "{F}: a step from {t} by {h} goes past the stop time {stop}"
+                ));
+            }
+        }
+        match self.model.do_step(t, h) {
+            Ok(()) => {
+                self.time = t + h;
+                OK
+            }
+            Err(e) => self.fail(format_args!(
+                "{F}: step from t = {t} by h = {h} failed: {e}"
+            )),
+        }
+    }
+
+    // ---- Model Exchange ---------------------------------------------------
+
+    pub fn enter_event_mode(&mut self) -> Status {
+        self.state = State::EventMode;
+        self.events(format_args!("event mode at t = {}", self.time));
+        OK
+    }
+
+    /// fmi2NewDiscreteStates: (valuesOfContinuousStatesChanged, next time
+    /// event).
+    pub fn new_discrete_states(&mut self) -> Result<(bool, Option<f64>), Status> {
+        match self.model.update_discrete_states() {
+            Ok(Some(next)) if !next.is_finite() => Err(self.fail(format_args!(
+                "fmi2NewDiscreteStates: the model returned the non-finite next event time {next}"
+            ))),
+            Ok(next) => {
+                let changed = self.model.continuous_states_changed();
+                self.events(format_args!(
+                    "event update at t = {}: states changed {changed}, next time event {next:?}",
+                    self.time
+                ));
+                Ok((changed, next))
+            }
+            Err(e) => Err(self.fail(format_args!("fmi2NewDiscreteStates: {e}"))),
+        }
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> Status {
+        self.state = State::ContinuousTimeMode;
+        OK
+    }
+
+    pub fn set_time(&mut self, t: f64) -> Status {
+        if !t.is_finite() {
+            return self.error(format_args!("fmi2SetTime: time {t} is not finite"));
+        }
+        self.time = t;
+        self.model.set_time(t);
+        OK
+    }
+
+    fn check_len(
+        &self,
+        function: &str,
+        what: &str,
+        n: usize,
+        expected: usize,
+    ) -> Result<(), Status> {
+        if n == expected {
+            Ok(())
+        } else {
+            Err(self.error(format_args!(
+                "{function}: {what} is {n} but the model has {expected}"
+            )))
+        }
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Status {
+        const F: &str = "fmi2SetContinuousStates";
+        if let Err(s) = self.check_len(F, "nx", x.len(), M::NUMBER_OF_STATES) {
+            return s;
+        }
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return self.error(format_args!(
+                "{F}: state {i} has the non-finite value {}",
+                x[i]
+            ));
+        }
+        match self.model.set_continuous_states(x) {
+            Ok(()) => OK,
+            Err(e) => self.model_error(F, &e),
+        }
+    }
+
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> Status {
+        const F: &str = "fmi2GetContinuousStates";
+        if let Err(s) = self.check_len(F, "nx", x.len(), M::NUMBER_OF_STATES) {
+            return s;
+        }
+        self.model.get_continuous_states(x);
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return self.error(format_args!("{F}: state {i} is not finite ({})", x[i]));
+        }
+        OK
+    }
+
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> Status {
+        const F: &str = "fmi2GetDerivatives";
+        if let Err(s) = self.check_len(F, "nx", dx.len(), M::NUMBER_OF_STATES) {
+            return s;
+        }
+        if let Err(e) = self.model.get_derivatives(dx) {
+            return self.model_error(F, &e);
+        }
+        if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
+            return self.error(format_args!(
+                "{F}: derivative {i} is not finite ({})",
+                dx[i]
+            ));
+        }
+        OK
+    }
+
+    pub fn get_event_indicators(&mut self, z: &mut [f64]) -> Status {
+        const F: &str = "fmi2GetEventIndicators";
+        if let Err(s) = self.check_len(F, "ni", z.len(), M::NUMBER_OF_EVENT_INDICATORS) {
+            return s;
+        }
+        self.model.get_event_indicators(z);
+        if let Some(i) = z.iter().position(|v| !v.is_finite()) {
+            return self.error(format_args!(
+                "{F}: event indicator {i} is not finite ({})",
+                z[i]
+            ));
+        }
+        OK
+    }
+
+    pub fn get_nominals(&mut self, x: &mut [f64]) -> Status {
+        if let Err(s) = self.check_len(
+            "fmi2GetNominalsOfContinuousStates",
+            "nx",
+            x.len(),
+            M::NUMBER_OF_STATES,
+        ) {
+            return s;
+        }
+        x.fill(1.0);
+        OK
+    }
+}
