@@ -1,0 +1,61 @@
+//! Typed errors of the core: never a NaN where a value is undefined.
+
+use std::fmt;
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum HeliError {
+    /// A parameter out of its range (e.g. m <= 0).
+    InvalidParameter {
+        name: &'static str,
+        value: f64,
+        reason: &'static str,
+    },
+    /// U lies in (or numerically on) the set L of Lemma 3, where the command
+    /// attitude (21) is undefined.
+    CommandAttitudeUndefined { u: [f64; 3] },
+    /// tr(R_e) = -1 (‖e_R‖ >= 1): e_R (25) and the barrier in (28) are
+    /// undefined.
+    AttitudeErrorSingular { trace: f64 },
+    /// τ_A of (38) is singular at the current T_m.
+    AllocationSingular { det: f64 },
+    /// A state or input that is not finite.
+    NonFinite { what: &'static str },
+}
+
+impl HeliError {
+    pub fn invalid(name: &'static str, value: f64, reason: &'static str) -> Self {
+        HeliError::InvalidParameter {
+            name,
+            value,
+            reason,
+        }
+    }
+}
+
+impl fmt::Display for HeliError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            HeliError::InvalidParameter {
+                name,
+                value,
+                reason,
+            } => write!(f, "parameter {name} = {value} is invalid: {reason}"),
+            HeliError::CommandAttitudeUndefined { u } => write!(
+                f,
+                "command attitude undefined: U = [{}, {}, {}] is in the set L of Lemma 3 \
+                 (U = [0, 0, U_z] with U_z <= 0)",
+                u[0], u[1], u[2]
+            ),
+            HeliError::AttitudeErrorSingular { trace } => write!(
+                f,
+                "attitude error singular: tr(R_e) = {trace} (R = -R_c, ||e_R|| >= 1)"
+            ),
+            HeliError::AllocationSingular { det } => {
+                write!(f, "allocation (38) impossible: det(tau_A) = {det}")
+            }
+            HeliError::NonFinite { what } => write!(f, "{what} is not finite"),
+        }
+    }
+}
+
+impl std::error::Error for HeliError {}

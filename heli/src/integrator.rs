@@ -1,0 +1,158 @@
+//! Fixed-step RK4 and the substep/event schedule both FMUs use inside doStep.
+
+use nalgebra::SVector;
+
+/// One classical RK4 step of `ẋ = f(t, x)` from `(t, x)` over `h`.
+pub fn rk4_step<const N: usize, E>(
+    t: f64,
+    h: f64,
+    x: &SVector<f64, N>,
+    mut f: impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+) -> Result<SVector<f64, N>, E> {
+    let k1 = f(t, x)?;
+    rk4_step_from(t, h, x, &k1, f)
+}
+
+/// RK4 with the first stage `k1 = f(t, x)` already known (it is the
+/// derivative a Co-Simulation FMU evaluated for its outputs at `t`).
+pub fn rk4_step_from<const N: usize, E>(
+    t: f64,
+    h: f64,
+    x: &SVector<f64, N>,
+    k1: &SVector<f64, N>,
+    mut f: impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
+) -> Result<SVector<f64, N>, E> {
+    let half = 0.5 * h;
+    let k2 = f(t + half, &(x + k1 * half))?;
+    let k3 = f(t + half, &(x + k2 * half))?;
+    let k4 = f(t + h, &(x + k3 * h))?;
+    Ok(x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0))
+}
+
+/// Tolerance for comparing simulation times near `t`: communication points
+/// that differ by round-off are the same point.
+pub fn time_eps(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+/// A system that advances in RK4 substeps and has time events (the mass drop,
+/// the reference switch) at which a discrete state changes.
+pub trait Stepper {
+    type Error;
+    /// One RK4 substep from `t` over `dt`, inputs held.
+    fn substep(&mut self, t: f64, dt: f64) -> Result<(), Self::Error>;
+    /// The next pending time event, if any.
+    fn next_event(&self) -> Option<f64>;
+    /// Apply every pending event at or before `t` (within [`time_eps`]).
+    fn handle_events(&mut self, t: f64);
+}
+
+/// Advance `system` from `t` to `t + h` in equal substeps of at most
+/// `max_step`, ending a segment exactly at each time event inside the step so
+/// no substep straddles a discontinuity; events at the end of the step are
+/// applied before returning (so outputs at `t + h` are post-event, as in Model
+/// Exchange after the event iteration).
+pub fn advance<S: Stepper>(system: &mut S, t: f64, h: f64, max_step: f64) -> Result<(), S::Error> {
+    let t_end = t + h;
+    let mut t_cur = t;
+    loop {
+        let eps = time_eps(t_cur);
+        let seg_end = match system.next_event() {
+            Some(te) if te > t_cur + eps && te < t_end - eps => te,
+            _ => t_end,
+        };
+        let span = seg_end - t_cur;
+        let n = ((span / max_step) - 1e-9).ceil().max(1.0) as usize;
+        let dt = span / n as f64;
+        for i in 0..n {
+            system.substep(t_cur + i as f64 * dt, dt)?;
+        }
+        t_cur = seg_end;
+        system.handle_events(t_cur);
+        if seg_end == t_end {
+            return Ok(());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    #[test]
+    fn rk4_is_fourth_order_on_harmonic_oscillator() {
+        // x'' = -x, exact x = cos t.
+        let err = |h: f64| {
+            let n = (1.0 / h).round() as usize;
+            let mut x = Vector2::new(1.0, 0.0);
+            for k in 0..n {
+                x = rk4_step(k as f64 * h, h, &x, |_, y| {
+                    Ok::<_, ()>(Vector2::new(y[1], -y[0]))
+                })
+                .unwrap();
+            }
+            (x[0] - 1f64.cos()).abs()
+        };
+        let ratio = err(0.02) / err(0.01);
+        assert!((ratio - 16.0).abs() < 1.0, "ratio {ratio}");
+    }
+
+    struct Counter {
+        steps: Vec<(f64, f64)>,
+        event: Option<f64>,
+        fired: Vec<f64>,
+    }
+
+    impl Stepper for Counter {
+        type Error = ();
+        fn substep(&mut self, t: f64, dt: f64) -> Result<(), ()> {
+            self.steps.push((t, dt));
+            Ok(())
+        }
+        fn next_event(&self) -> Option<f64> {
+            self.event
+        }
+        fn handle_events(&mut self, t: f64) {
+            if let Some(te) = self.event {
+                if te <= t + time_eps(t) {
+                    self.fired.push(t);
+                    self.event = None;
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn advance_splits_at_events_and_respects_max_step() {
+        let mut c = Counter {
+            steps: vec![],
+            event: Some(0.025),
+            fired: vec![],
+        };
+        advance(&mut c, 0.0, 0.1, 0.01).unwrap();
+        // 0 -> 0.025 in 3 substeps, 0.025 -> 0.1 in 8.
+        assert_eq!(c.steps.len(), 11);
+        assert!(c.steps.iter().all(|&(_, dt)| dt <= 0.01 + 1e-15));
+        assert_eq!(c.fired, vec![0.025]);
+        let end = c.steps.last().map(|&(t, dt)| t + dt).unwrap();
+        assert!((end - 0.1).abs() < 1e-15);
+        // One substep when h equals max_step, even with round-off in h.
+        let mut c = Counter {
+            steps: vec![],
+            event: None,
+            fired: vec![],
+        };
+        advance(&mut c, 29.999, 30.0 - 29.999, 0.001).unwrap();
+        assert_eq!(c.steps.len(), 1);
+        // An event at the step end fires after the step.
+        let mut c = Counter {
+            steps: vec![],
+            event: Some(30.0),
+            fired: vec![],
+        };
+        advance(&mut c, 29.999, 30.0 - 29.999, 0.001).unwrap();
+        assert_eq!(c.steps.len(), 1);
+        assert_eq!(c.fired.len(), 1);
+    }
+}

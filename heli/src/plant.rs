@@ -1,0 +1,350 @@
+//! The model-scaled helicopter: 6-DOF rigid body (3)–(6) with the full
+//! nonlinear rotor force and torque of Section 2.2 and (7).
+
+use nalgebra::{Matrix3, SVector, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::error::HeliError;
+use crate::integrator::{self, time_eps, Stepper};
+use crate::params::{PlantParams, Rotor};
+use crate::so3::{self, hat};
+
+/// Number of continuous states: p (3), v (3), R (9, row-major), ω (3).
+pub const PLANT_STATES: usize = 18;
+pub type PlantVector = SVector<f64, PLANT_STATES>;
+
+/// p, v in the earth frame; R body -> earth; ω in the body frame.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlantState {
+    pub p: Vector3<f64>,
+    pub v: Vector3<f64>,
+    pub r: Matrix3<f64>,
+    pub omega: Vector3<f64>,
+}
+
+impl PlantState {
+    /// State vector `[p, v, R_11 R_12 … R_33, ω]`.
+    pub fn to_vector(&self) -> PlantVector {
+        let mut x = PlantVector::zeros();
+        x.fixed_rows_mut::<3>(0).copy_from(&self.p);
+        x.fixed_rows_mut::<3>(3).copy_from(&self.v);
+        for i in 0..3 {
+            for j in 0..3 {
+                x[6 + 3 * i + j] = self.r[(i, j)];
+            }
+        }
+        x.fixed_rows_mut::<3>(15).copy_from(&self.omega);
+        x
+    }
+
+    pub fn from_vector(x: &PlantVector) -> Self {
+        PlantState {
+            p: x.fixed_rows::<3>(0).into_owned(),
+            v: x.fixed_rows::<3>(3).into_owned(),
+            r: Matrix3::from_fn(|i, j| x[6 + 3 * i + j]),
+            omega: x.fixed_rows::<3>(15).into_owned(),
+        }
+    }
+}
+
+/// The plant's inputs: rotor commands and external force/torque.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlantInputs {
+    /// main-rotor thrust T_m [N]
+    pub t_m: f64,
+    /// tail-rotor thrust T_t [N]
+    pub t_t: f64,
+    /// longitudinal flapping a_s [rad]
+    pub a_s: f64,
+    /// lateral flapping b_s [rad]
+    pub b_s: f64,
+    /// external force, earth frame [N]
+    pub f_ext: Vector3<f64>,
+    /// external torque, body frame [N m]
+    pub tau_ext: Vector3<f64>,
+}
+
+impl Default for PlantInputs {
+    /// The SPEC's input starts: T_m = m g, T_t = τ_m / l_t at hover.
+    fn default() -> Self {
+        PlantInputs {
+            t_m: 80.442,
+            t_t: 6.921,
+            a_s: 0.0,
+            b_s: 0.0,
+            f_ext: Vector3::zeros(),
+            tau_ext: Vector3::zeros(),
+        }
+    }
+}
+
+/// Rotor force f and torque τ in the body frame, Section 2.2 (full nonlinear
+/// form, not the decomposition (8)–(9)), with τ_m, τ_t from (7).
+pub fn rotor_force_torque(rotor: &Rotor, u: &PlantInputs) -> (Vector3<f64>, Vector3<f64>) {
+    let (t_m, t_t) = (u.t_m, u.t_t);
+    let (sa, ca) = u.a_s.sin_cos();
+    let (sb, cb) = u.b_s.sin_cos();
+    let tau_m = rotor.tau_m(t_m);
+    let tau_t = rotor.tau_t(t_t);
+    let f = Vector3::new(t_m * sa, -t_m * sb + t_t, t_m * cb * ca);
+    let tau = Vector3::new(
+        t_m * rotor.h_m * sb + rotor.l_b * u.b_s + t_t * rotor.h_t + tau_m * sa,
+        t_m * rotor.l_m + t_m * rotor.h_m * sa + rotor.m_a * u.a_s + tau_t - tau_m * sb,
+        -t_m * rotor.l_m * sb - t_t * rotor.l_t + tau_m * ca * cb,
+    );
+    (f, tau)
+}
+
+/// Right-hand side of (3)–(6) with mass `mass`:
+/// ṗ = v, v̇ = -g e3 + (R f + F_ext)/m, Ṙ = R ω^×, J ω̇ = -ω^× J ω + τ + τ_ext.
+pub fn plant_derivative(
+    params: &PlantParams,
+    mass: f64,
+    x: &PlantState,
+    u: &PlantInputs,
+) -> PlantState {
+    let (f, tau) = rotor_force_torque(&params.rotor, u);
+    let j = &params.body.j;
+    let j_omega = j.component_mul(&x.omega);
+    let omega_dot = (-x.omega.cross(&j_omega) + tau + u.tau_ext).component_div(j);
+    PlantState {
+        p: x.v,
+        v: -params.body.g * Vector3::z() + (x.r * f + u.f_ext) / mass,
+        r: x.r * hat(&x.omega),
+        omega: omega_dot,
+    }
+}
+
+/// The plant with its discrete state (whether the mass has dropped).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plant {
+    pub params: PlantParams,
+    pub state: PlantState,
+    pub mass_dropped: bool,
+}
+
+impl Plant {
+    /// A plant at its initial state p0, v0, R(euler0), ω0, after validating
+    /// the parameters; events at `t0` are applied.
+    pub fn new(params: PlantParams, t0: f64) -> Result<Self, HeliError> {
+        params.validate()?;
+        let e = params.euler0;
+        let mut plant = Plant {
+            params,
+            state: PlantState {
+                p: params.p0,
+                v: params.v0,
+                r: so3::rotation_from_euler_zyx(e.x, e.y, e.z),
+                omega: params.omega0,
+            },
+            mass_dropped: false,
+        };
+        plant.handle_events(t0);
+        Ok(plant)
+    }
+
+    /// Current mass: m, or m (1 - mass_drop_fraction) after the drop.
+    pub fn mass(&self) -> f64 {
+        let m = self.params.body.m;
+        if self.mass_dropped {
+            m * (1.0 - self.params.mass_drop_fraction)
+        } else {
+            m
+        }
+    }
+
+    pub fn derivative(&self, x: &PlantState, u: &PlantInputs) -> PlantState {
+        plant_derivative(&self.params, self.mass(), x, u)
+    }
+
+    /// Co-Simulation step: RK4 substeps of at most `solver_step`, R
+    /// re-orthonormalised after each, inputs held.
+    pub fn do_step(&mut self, t: f64, h: f64, inputs: &PlantInputs) -> Result<(), HeliError> {
+        let max_step = self.params.solver_step;
+        let mut stepper = PlantStepper {
+            plant: self,
+            inputs,
+        };
+        integrator::advance(&mut stepper, t, h, max_step)?;
+        if !self.state.to_vector().iter().all(|v| v.is_finite()) {
+            return Err(HeliError::NonFinite {
+                what: "plant state",
+            });
+        }
+        Ok(())
+    }
+
+    pub fn next_event(&self) -> Option<f64> {
+        (!self.mass_dropped && self.params.mass_drop_fraction != 0.0)
+            .then_some(self.params.mass_drop_time)
+    }
+
+    /// Apply the mass drop if `t` has reached it.
+    pub fn handle_events(&mut self, t: f64) {
+        if let Some(te) = self.next_event() {
+            if te <= t + time_eps(t) {
+                self.mass_dropped = true;
+            }
+        }
+    }
+
+    /// ZYX Euler angles (phi, theta, psi) of R, for plots.
+    pub fn euler(&self) -> (f64, f64, f64) {
+        so3::euler_zyx(&self.state.r)
+    }
+}
+
+struct PlantStepper<'a> {
+    plant: &'a mut Plant,
+    inputs: &'a PlantInputs,
+}
+
+impl Stepper for PlantStepper<'_> {
+    type Error = HeliError;
+
+    fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
+        let plant = &*self.plant;
+        let x = plant.state.to_vector();
+        let next = integrator::rk4_step(t, dt, &x, |_, y| {
+            let s = PlantState::from_vector(y);
+            Ok::<_, HeliError>(plant.derivative(&s, self.inputs).to_vector())
+        })?;
+        let mut s = PlantState::from_vector(&next);
+        s.r = so3::reorthonormalize(&s.r);
+        self.plant.state = s;
+        Ok(())
+    }
+
+    fn next_event(&self) -> Option<f64> {
+        self.plant.next_event()
+    }
+
+    fn handle_events(&mut self, t: f64) {
+        self.plant.handle_events(t);
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::field_reassign_with_default)]
+mod tests {
+    use super::*;
+
+    fn free_inputs() -> PlantInputs {
+        // No rotor at all: C, D = 0 as well, so τ = 0.
+        PlantInputs {
+            t_m: 0.0,
+            t_t: 0.0,
+            ..PlantInputs::default()
+        }
+    }
+
+    fn torque_free_params() -> PlantParams {
+        let mut p = PlantParams::default();
+        p.rotor.d_m = 0.0;
+        p.rotor.d_t = 0.0;
+        p.mass_drop_fraction = 0.0;
+        p
+    }
+
+    #[test]
+    fn torque_free_rotation_conserves_energy_and_momentum() {
+        let mut params = torque_free_params();
+        params.omega0 = Vector3::new(0.3, 2.0, -0.5); // near the unstable middle axis
+        let mut plant = Plant::new(params, 0.0).unwrap();
+        let u = free_inputs();
+        let j = params.body.j;
+        let energy = |s: &PlantState| 0.5 * s.omega.dot(&j.component_mul(&s.omega));
+        let momentum = |s: &PlantState| j.component_mul(&s.omega).norm();
+        let (e0, h0) = (energy(&plant.state), momentum(&plant.state));
+        for k in 0..10_000 {
+            plant.do_step(k as f64 * 1e-3, 1e-3, &u).unwrap();
+        }
+        let (e1, h1) = (energy(&plant.state), momentum(&plant.state));
+        assert!(
+            ((e1 - e0) / e0).abs() < 1e-9,
+            "energy drift {}",
+            (e1 - e0) / e0
+        );
+        assert!(
+            ((h1 - h0) / h0).abs() < 1e-9,
+            "momentum drift {}",
+            (h1 - h0) / h0
+        );
+        assert!(so3::orthonormality_error(&plant.state.r) < 1e-13);
+        // Earth-frame angular momentum R J ω is conserved as a vector.
+        let l0 = j.component_mul(&params.omega0);
+        let l1 = plant.state.r * j.component_mul(&plant.state.omega);
+        assert!((l1 - l0).norm() < 1e-8 * l0.norm());
+    }
+
+    #[test]
+    fn free_fall_matches_closed_form() {
+        let mut params = torque_free_params();
+        params.v0 = Vector3::new(1.0, -2.0, 3.0);
+        let mut plant = Plant::new(params, 0.0).unwrap();
+        let u = free_inputs();
+        let t_end = 2.0;
+        plant.do_step(0.0, t_end, &u).unwrap();
+        let g = params.body.g;
+        let expected_p = params.p0 + params.v0 * t_end - 0.5 * g * t_end * t_end * Vector3::z();
+        let expected_v = params.v0 - g * t_end * Vector3::z();
+        assert!((plant.state.p - expected_p).norm() < 1e-12);
+        assert!((plant.state.v - expected_v).norm() < 1e-12);
+    }
+
+    #[test]
+    fn rk4_converges_at_fourth_order_on_the_plant() {
+        // A manoeuvring plant: off-trim inputs, initial rates.
+        let mut params = PlantParams::default();
+        params.omega0 = Vector3::new(0.5, -0.3, 0.8);
+        params.mass_drop_fraction = 0.0;
+        let u = PlantInputs {
+            t_m: 85.0,
+            t_t: 7.5,
+            a_s: 0.02,
+            b_s: -0.015,
+            ..PlantInputs::default()
+        };
+        let run = |h: f64| {
+            let mut p = params;
+            p.solver_step = h;
+            let mut plant = Plant::new(p, 0.0).unwrap();
+            plant.do_step(0.0, 1.0, &u).unwrap();
+            plant.state.to_vector()
+        };
+        let reference = run(1e-4);
+        let e1 = (run(0.04) - reference).norm();
+        let e2 = (run(0.02) - reference).norm();
+        let order = (e1 / e2).log2();
+        assert!((3.6..4.4).contains(&order), "observed order {order}");
+    }
+
+    #[test]
+    fn hover_inputs_balance_yaw_and_weight() {
+        let params = PlantParams::default();
+        let plant = Plant::new(params, 0.0).unwrap();
+        let d = plant.derivative(&plant.state, &PlantInputs::default());
+        // Weight balanced to the rounding of the spec's 80.442 N.
+        assert!(d.v.z.abs() < 1e-3);
+        // Yaw torque balanced to the rounding of 6.921 N.
+        assert!(d.omega.z.abs() < 1e-2);
+    }
+
+    #[test]
+    fn mass_drops_at_its_time_exactly() {
+        let mut params = PlantParams::default();
+        params.mass_drop_time = 0.0255;
+        let mut plant = Plant::new(params, 0.0).unwrap();
+        let u = PlantInputs::default();
+        plant.do_step(0.0, 0.02, &u).unwrap();
+        assert!(!plant.mass_dropped);
+        plant.do_step(0.02, 0.02, &u).unwrap();
+        assert!(plant.mass_dropped);
+        assert!((plant.mass() - 8.2 * 0.6).abs() < 1e-12);
+        // Drop at t0 is applied at construction.
+        params.mass_drop_time = 0.0;
+        assert!(Plant::new(params, 0.0).unwrap().mass_dropped);
+        params.mass_drop_fraction = 0.0;
+        assert!(Plant::new(params, 0.0).unwrap().next_event().is_none());
+    }
+}

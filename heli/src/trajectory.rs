@@ -1,0 +1,76 @@
+//! Reference trajectories p_c with analytic ṗ_c and p̈_c.
+
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// p_c, ṗ_c, p̈_c at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RefPoint {
+    pub p: Vector3<f64>,
+    pub v: Vector3<f64>,
+    pub a: Vector3<f64>,
+}
+
+/// End of the lift phase of the paper's reference [s].
+pub const LIFT_END: f64 = 10.0;
+
+/// The paper's reference (Section 4): vertical lift 10 (1 - e^{-0.3 t}) for
+/// t <= 10 s, then the figure-eight
+/// x = 20 (1 - cos(2π(t-10)/23)), y = 10 sin(4π(t-10)/23), z as before.
+/// `figure_eight` selects the branch (a discrete state switched by the time
+/// event at 10 s, so both branches are evaluated exactly at the switch).
+pub fn paper_reference(t: f64, figure_eight: bool) -> RefPoint {
+    let e = (-0.3 * t).exp();
+    let z = Vector3::new(10.0 * (1.0 - e), 3.0 * e, -0.9 * e);
+    let (x, y) = if figure_eight {
+        let w = 2.0 * PI / 23.0;
+        let s = t - LIFT_END;
+        let (sw, cw) = (w * s).sin_cos();
+        let (s2w, c2w) = (2.0 * w * s).sin_cos();
+        (
+            Vector3::new(20.0 * (1.0 - cw), 20.0 * w * sw, 20.0 * w * w * cw),
+            Vector3::new(10.0 * s2w, 20.0 * w * c2w, -40.0 * w * w * s2w),
+        )
+    } else {
+        (Vector3::zeros(), Vector3::zeros())
+    };
+    RefPoint {
+        p: Vector3::new(x[0], y[0], z[0]),
+        v: Vector3::new(x[1], y[1], z[1]),
+        a: Vector3::new(x[2], y[2], z[2]),
+    }
+}
+
+/// Hover at a fixed point.
+pub fn hover_reference(p: Vector3<f64>) -> RefPoint {
+    RefPoint {
+        p,
+        ..RefPoint::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derivatives_match_finite_differences() {
+        for &(t, eight) in &[(3.0, false), (12.5, true), (27.0, true), (55.0, true)] {
+            let d = 1e-5;
+            let (a, b) = (paper_reference(t - d, eight), paper_reference(t + d, eight));
+            let r = paper_reference(t, eight);
+            assert!(((b.p - a.p) / (2.0 * d) - r.v).norm() < 1e-8);
+            assert!(((b.v - a.v) / (2.0 * d) - r.a).norm() < 1e-8);
+        }
+    }
+
+    #[test]
+    fn switch_is_continuous_in_position_with_the_papers_velocity_jump() {
+        let before = paper_reference(LIFT_END, false);
+        let after = paper_reference(LIFT_END, true);
+        assert!((before.p - after.p).norm() < 1e-12);
+        let jump = (after.v - before.v).norm();
+        assert!((jump - 20.0 * 2.0 * PI / 23.0).abs() < 1e-12 && (jump - 5.5).abs() < 0.05);
+    }
+}
