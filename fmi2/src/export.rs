@@ -854,6 +854,7 @@ macro_rules! status_getter {
             s: sys::fmi2StatusKind,
             value: *mut $t,
         ) -> Status {
+            #[allow(unused_braces)]
             let body = |$inst: &mut Instance<M>| {
                 // SAFETY: `value` is writable per the contract.
                 let Some($v) = (unsafe { out(value) }) else {

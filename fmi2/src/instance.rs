@@ -325,21 +325,31 @@ impl<M: Model> Instance<M> {
             return Err("is a constant and cannot be set");
         }
         match self.state {
-            State::Instantiated | State::InitializationMode => match v.causality {
-                C::Parameter | C::Input => Ok(()),
-                C::Local
-                    if matches!(
-                        table::effective_initial(v),
-                        Some(Initial::Exact | Initial::Approx)
-                    ) =>
-                {
-                    Ok(())
+            // Instantiated: initial exact or approx (and inputs);
+            // InitializationMode: initial exact, or inputs.
+            State::Instantiated | State::InitializationMode => {
+                let ini = table::effective_initial(v);
+                let ok = match v.causality {
+                    C::Input => true,
+                    C::Independent => false,
+                    _ if self.state == State::Instantiated => {
+                        matches!(ini, Some(Initial::Exact | Initial::Approx))
+                    }
+                    _ => ini == Some(Initial::Exact),
+                };
+                match (ok, v.causality) {
+                    (true, _) => Ok(()),
+                    (false, C::CalculatedParameter) => {
+                        Err("is a calculated parameter and cannot be set")
+                    }
+                    (false, C::Independent) => Err("is the independent variable and cannot be set"),
+                    (false, _) if ini == Some(Initial::Approx) => Err(
+                        "has initial=approx and can only be set before fmi2EnterInitializationMode",
+                    ),
+                    (false, C::Output) => Err("is a calculated output and cannot be set"),
+                    (false, _) => Err("is calculated and cannot be set"),
                 }
-                C::Local => Err("is a calculated local variable and cannot be set"),
-                C::CalculatedParameter => Err("is a calculated parameter and cannot be set"),
-                C::Output => Err("is an output and cannot be set"),
-                C::Independent => Err("is the independent variable and cannot be set"),
-            },
+            }
             State::StepComplete | State::EventMode => match (v.causality, v.variability) {
                 (C::Input, _) | (C::Parameter, Variability::Tunable) => Ok(()),
                 (C::Parameter, _) => Err("is fixed and cannot be set after initialization"),

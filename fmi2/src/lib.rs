@@ -8,6 +8,7 @@ pub mod export;
 pub mod instance;
 pub mod logging;
 pub mod model;
+pub mod rows;
 pub mod state;
 pub mod table;
 pub mod units;
