@@ -4,6 +4,7 @@
 //! Bytes: magic `HELIFMU1` | format version u32 | FNV-1a-64 of the GUID u64 |
 //! payload length u64 | payload (bincode 1.3, fixed-width little endian) |
 //! FNV-1a-64 checksum u64 of everything before it. All integers little endian.
+//! Bytes after the checksum are ignored (a master may pass a larger buffer).
 
 use bincode::Options;
 use serde::{Deserialize, Serialize};
@@ -152,12 +153,14 @@ pub fn deserialize<M: Model>(b: &[u8], guid_hash: u64) -> Result<Snapshot<M>, St
     }
     let len = u64_at(b, 20);
     let expected = (HEADER + TRAILER) as u64 + len;
-    if b.len() as u64 != expected {
+    if (b.len() as u64) < expected {
         return Err(format!(
-            "serialized FMU state is {} bytes but its header announces {expected} (truncated or padded)",
+            "serialized FMU state is truncated: {} bytes but its header announces {expected}",
             b.len()
         ));
     }
+    // Bytes after the checksum (a larger buffer than needed) are ignored.
+    let b = &b[..expected as usize];
     let body = b.len() - TRAILER;
     if fnv1a64(FNV_OFFSET, &b[..body]) != u64_at(b, body) {
         return Err("serialized FMU state is corrupted (checksum mismatch)".into());

@@ -955,6 +955,18 @@ fn bad_serialized_states_are_rejected() {
         assert_eq!(st, ERR, "{why}");
         assert!(msg.contains(why), "{why}: {msg}");
     }
+    // Padding after the checksum (a larger buffer) is accepted.
+    let mut padded = good.clone();
+    padded.extend_from_slice(&[0; 16]);
+    let mut t: fmi2FMUstate = ptr::null_mut();
+    // SAFETY: valid buffer and slot; the state is freed with its instance.
+    unsafe {
+        assert_eq!(
+            fmi2DeSerializeFMUstate(f.c, padded.as_ptr(), padded.len(), &mut t),
+            OK
+        );
+        assert_eq!(fmi2FreeFMUstate(f.c, &mut t), OK);
+    }
     // A CS state does not fit an ME instance.
     let me = Fmu::new(ME);
     let mut t: fmi2FMUstate = ptr::null_mut();
