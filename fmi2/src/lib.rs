@@ -6,6 +6,7 @@
 
 pub mod export;
 pub mod instance;
+pub mod library;
 pub mod logging;
 pub mod model;
 pub mod rows;
