@@ -1,0 +1,128 @@
+"""Shared fixtures for the FMU/SSP tests in tests/python/.
+
+Nothing is skipped: if the FMUs/SSP or the heli-sim reference binary are
+missing the dependent tests FAIL with an instruction how to build them.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Model, FMU2Slave
+
+REPO = Path(__file__).resolve().parents[2]
+BUILD_HINT = "run cargo run --release -p build-fmu first"
+
+
+def _require(path: Path, hint: str = BUILD_HINT) -> str:
+    if not path.is_file():
+        pytest.fail(f"{path} is missing: {hint}", pytrace=False)
+    return str(path)
+
+
+@pytest.fixture(scope="session")
+def repo_root() -> Path:
+    assert (REPO / "Cargo.toml").is_file(), f"repository root not found at {REPO}"
+    return REPO
+
+
+@pytest.fixture(scope="session")
+def plant_fmu(repo_root) -> str:
+    return _require(repo_root / "dist" / "HeliPlant.fmu")
+
+
+@pytest.fixture(scope="session")
+def controller_fmu(repo_root) -> str:
+    return _require(repo_root / "dist" / "HeliController.fmu")
+
+
+@pytest.fixture(scope="session")
+def ssp_file(repo_root) -> str:
+    return _require(repo_root / "dist" / "HeliClosedLoop.ssp")
+
+
+@pytest.fixture(scope="session")
+def heli_sim(repo_root) -> str:
+    return _require(
+        repo_root / "target" / "release" / "heli-sim", "run cargo build --release -p heli first"
+    )
+
+
+class Unpacked:
+    """An FMU extracted once per session; make() instantiates FMU2Slave/FMU2Model."""
+
+    def __init__(self, path: str):
+        self.path = path
+        self.md = read_model_description(path)
+        self.dir = extract(path)
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.vr = {n: v.valueReference for n, v in self.vars.items()}
+        self._live = []
+
+    def make(self, kind: str = "cs", name: str | None = None, logging_on: bool = False):
+        cls = FMU2Slave if kind == "cs" else FMU2Model
+        iface = self.md.coSimulation if kind == "cs" else self.md.modelExchange
+        fmu = cls(
+            guid=self.md.guid,
+            unzipDirectory=self.dir,
+            modelIdentifier=iface.modelIdentifier,
+            instanceName=name or self.md.modelName,
+        )
+        fmu.instantiate(loggingOn=logging_on)
+        self._live.append(fmu)
+        return fmu
+
+    def release(self, fmu) -> None:
+        try:
+            fmu.freeInstance()
+        finally:
+            if fmu in self._live:
+                self._live.remove(fmu)
+
+    def close(self) -> None:
+        for fmu in list(self._live):
+            try:
+                fmu.freeInstance()
+            except Exception:
+                pass
+        self._live.clear()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
+def plant(plant_fmu):
+    u = Unpacked(plant_fmu)
+    yield u
+    u.close()
+
+
+@pytest.fixture(scope="session")
+def controller(controller_fmu):
+    u = Unpacked(controller_fmu)
+    yield u
+    u.close()
+
+
+@pytest.fixture(scope="session")
+def cs_60s(controller_fmu, plant_fmu):
+    """The runner's default experiment in Co-Simulation: 60 s at 1 ms, recorded every 0.01 s."""
+    import heli_cosim
+
+    names, data = heli_cosim.run_cosim(controller_fmu, plant_fmu, stop_time=60.0, step=0.001, output_interval=0.01)
+    return {n: data[:, i] for i, n in enumerate(names)}
+
+
+@pytest.fixture(scope="session")
+def heli_sim_csv(heli_sim, tmp_path_factory):
+    import numpy as np
+
+    out = tmp_path_factory.mktemp("heli_sim") / "ref.csv"
+    subprocess.run([heli_sim, "--csv", str(out), "--output-interval", "0.01"], check=True,
+                   stdout=subprocess.DEVNULL, cwd=str(REPO))
+    d = np.genfromtxt(out, delimiter=",", names=True)
+    return {n: d[n] for n in d.dtype.names}
