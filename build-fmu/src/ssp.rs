@@ -9,13 +9,23 @@ use crate::scan::{self, ScalarVariable};
 
 /// (component name, variables) of each element, connected output -> input
 /// where the names agree.
-pub fn connections(components: &[(&str, Vec<ScalarVariable>)]) -> Vec<(String, String, String, String)> {
+pub fn connections(
+    components: &[(&str, Vec<ScalarVariable>)],
+) -> Vec<(String, String, String, String)> {
     let mut out = Vec::new();
     for (to, to_vars) in components {
         for input in to_vars.iter().filter(|v| v.causality == "input") {
             for (from, from_vars) in components.iter().filter(|(n, _)| n != to) {
-                if from_vars.iter().any(|v| v.causality == "output" && v.name == input.name) {
-                    out.push((from.to_string(), input.name.clone(), to.to_string(), input.name.clone()));
+                if from_vars
+                    .iter()
+                    .any(|v| v.causality == "output" && v.name == input.name)
+                {
+                    out.push((
+                        from.to_string(),
+                        input.name.clone(),
+                        to.to_string(),
+                        input.name.clone(),
+                    ));
                 }
             }
         }
@@ -27,7 +37,10 @@ fn component_xml(name: &str, fmu_file: &str, vars: &[ScalarVariable]) -> String 
     let mut s = format!(
         "      <ssd:Component name=\"{name}\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/{fmu_file}\">\n        <ssd:Connectors>\n"
     );
-    for v in vars.iter().filter(|v| (v.causality == "input" || v.causality == "output") && v.type_name == "Real") {
+    for v in vars
+        .iter()
+        .filter(|v| (v.causality == "input" || v.causality == "output") && v.type_name == "Real")
+    {
         s.push_str(&format!(
             "          <ssd:Connector name=\"{}\" kind=\"{}\"><ssc:Real/></ssd:Connector>\n",
             scan::escape(&v.name),
@@ -40,8 +53,10 @@ fn component_xml(name: &str, fmu_file: &str, vars: &[ScalarVariable]) -> String 
 
 /// The SystemStructure.ssd of the two components.
 pub fn system_structure(name: &str, elements: &[(&str, &str, String)]) -> String {
-    let parsed: Vec<(&str, Vec<ScalarVariable>)> =
-        elements.iter().map(|(n, _, xml)| (*n, scan::scalar_variables(xml))).collect();
+    let parsed: Vec<(&str, Vec<ScalarVariable>)> = elements
+        .iter()
+        .map(|(n, _, xml)| (*n, scan::scalar_variables(xml)))
+        .collect();
     let (mut start, mut stop, mut step) = ("0".to_string(), "60".to_string(), "0.001".to_string());
     if let Some(i) = elements[0].2.find("<DefaultExperiment") {
         let tag = &elements[0].2[i..];
@@ -77,14 +92,21 @@ pub fn system_structure(name: &str, elements: &[(&str, &str, String)]) -> String
 }
 
 /// Write the SSP of the controller (first) and the plant (second) FMUs.
-pub fn write_closed_loop(path: &Path, name: &str, built: &[(PathBuf, String)]) -> Result<(), String> {
+pub fn write_closed_loop(
+    path: &Path,
+    name: &str,
+    built: &[(PathBuf, String)],
+) -> Result<(), String> {
     let file_name = |p: &PathBuf| p.file_name().unwrap().to_string_lossy().into_owned();
     let (controller, plant) = (&built[0], &built[1]);
     let elements = [
         ("controller", file_name(&controller.0), controller.1.clone()),
         ("plant", file_name(&plant.0), plant.1.clone()),
     ];
-    let refs: Vec<(&str, &str, String)> = elements.iter().map(|(n, f, x)| (*n, f.as_str(), x.clone())).collect();
+    let refs: Vec<(&str, &str, String)> = elements
+        .iter()
+        .map(|(n, f, x)| (*n, f.as_str(), x.clone()))
+        .collect();
     let ssd = system_structure(name, &refs);
     let controller_bytes = fs::read(&controller.0).map_err(|e| e.to_string())?;
     let plant_bytes = fs::read(&plant.0).map_err(|e| e.to_string())?;
@@ -101,7 +123,11 @@ pub fn write_closed_loop(path: &Path, name: &str, built: &[(PathBuf, String)]) -
     let entries = crate::read_zip(path)?;
     let n_connections = ssd.matches("<ssd:Connection ").count();
     if entries.len() != 3 || n_connections < 22 {
-        return Err(format!("{}: {} entries, {n_connections} connections", path.display(), entries.len()));
+        return Err(format!(
+            "{}: {} entries, {n_connections} connections",
+            path.display(),
+            entries.len()
+        ));
     }
     Ok(())
 }

@@ -82,7 +82,11 @@ impl Library {
 
     /// The fmi2 functions the library does not export.
     pub fn missing_fmi2_functions(&self) -> Vec<&'static str> {
-        FMI2_FUNCTIONS.iter().copied().filter(|f| self.symbol(f).is_none()).collect()
+        FMI2_FUNCTIONS
+            .iter()
+            .copied()
+            .filter(|f| self.symbol(f).is_none())
+            .collect()
     }
 
     /// The modelDescription.xml the library generates from its variable

@@ -20,8 +20,9 @@ const NONE: Option<&str> = None;
 /// Every input and internal state: what the outputs (direct feedthrough) and
 /// the derivatives may depend on.
 const ALL: [ValueReference; 39] = [
-    100, 101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111, 112, 113, 114, 115, 116, 117, 118, 119, 120,
-    121, 122, 123, 124, 125, 126, 214, 215, 216, 217, 218, 219, 230, 231, 232, 233, 234, 235,
+    100, 101, 102, 103, 104, 105, 106, 107, 108, 109, 110, 111, 112, 113, 114, 115, 116, 117, 118,
+    119, 120, 121, 122, 123, 124, 125, 126, 214, 215, 216, 217, 218, 219, 230, 231, 232, 233, 234,
+    235,
 ];
 /// U and the position error depend on p, v, the external reference and σ̂.
 const POSITION: [ValueReference; 18] = [
@@ -139,8 +140,8 @@ pub const VARIABLES: &[Variable] = &[
 
 /// ẋ₂ depends on U (position loop) and the filter states.
 const POSITION_AND_FILTER: [ValueReference; 24] = [
-    100, 101, 102, 103, 104, 105, 118, 119, 120, 121, 122, 123, 124, 125, 126, 214, 215, 216, 230, 231, 232, 233,
-    234, 235,
+    100, 101, 102, 103, 104, 105, 118, 119, 120, 121, 122, 123, 124, 125, 126, 214, 215, 216, 230,
+    231, 232, 233, 234, 235,
 ];
 
 /// The controller instance data: parameters, held inputs, the core controller
@@ -245,7 +246,8 @@ impl ControllerModel {
     /// Before initialisation the controller follows the parameters.
     fn sync_params(&mut self) -> Result<(), ModelError> {
         if !self.initialized {
-            self.controller = Controller::new(self.configured_params()?, self.time).map_err(model_error)?;
+            self.controller =
+                Controller::new(self.configured_params()?, self.time).map_err(model_error)?;
         }
         Ok(())
     }
@@ -264,7 +266,8 @@ impl ControllerModel {
     }
 
     fn effective_state(&self) -> ControllerState {
-        self.controller.effective_state(self.time, &self.meas, &self.external)
+        self.controller
+            .effective_state(self.time, &self.meas, &self.external)
     }
 }
 
@@ -331,7 +334,8 @@ impl Model for ControllerModel {
     }
 
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
-        *slot(&mut self.params, &mut self.meas, &mut self.external, vr).ok_or_else(|| Self::unknown(vr))? = value;
+        *slot(&mut self.params, &mut self.meas, &mut self.external, vr)
+            .ok_or_else(|| Self::unknown(vr))? = value;
         self.outputs = None;
         Ok(())
     }
@@ -345,7 +349,9 @@ impl Model for ControllerModel {
 
     fn check_integer(&self, vr: ValueReference, value: i32) -> Result<(), ModelError> {
         match vr {
-            REFERENCE_VR => ReferenceKind::from_code(value).map(|_| ()).map_err(model_error),
+            REFERENCE_VR => ReferenceKind::from_code(value)
+                .map(|_| ())
+                .map_err(model_error),
             _ => Err(Self::unknown(vr)),
         }
     }
@@ -367,7 +373,8 @@ impl Model for ControllerModel {
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
         let mut next = self.controller.clone();
-        next.do_step(t, h, &self.meas, &self.external).map_err(model_error)?;
+        next.do_step(t, h, &self.meas, &self.external)
+            .map_err(model_error)?;
         self.controller = next;
         self.time = t + h;
         self.outputs = None;
@@ -387,7 +394,8 @@ impl Model for ControllerModel {
 
     fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ModelError> {
         // The master owns the states from here on: the filter is armed.
-        self.controller.state = ControllerState::from_vector(&ControllerVector::from_column_slice(x));
+        self.controller.state =
+            ControllerState::from_vector(&ControllerVector::from_column_slice(x));
         self.controller.filter_armed = true;
         self.outputs = None;
         Ok(())

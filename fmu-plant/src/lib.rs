@@ -20,7 +20,9 @@ const NONE: Option<&str> = None;
 const V: [ValueReference; 3] = [203, 204, 205];
 const R: [ValueReference; 9] = [206, 207, 208, 209, 210, 211, 212, 213, 214];
 /// der(v) depends on R, the rotor inputs and F_ext.
-const DV_DEPS: [ValueReference; 16] = [206, 207, 208, 209, 210, 211, 212, 213, 214, 100, 101, 102, 103, 104, 105, 106];
+const DV_DEPS: [ValueReference; 16] = [
+    206, 207, 208, 209, 210, 211, 212, 213, 214, 100, 101, 102, 103, 104, 105, 106,
+];
 /// der(R) depends on R and ω.
 const DR_DEPS: [ValueReference; 12] = [206, 207, 208, 209, 210, 211, 212, 213, 214, 215, 216, 217];
 /// der(ω) depends on ω, the rotor inputs and τ_ext.
@@ -185,7 +187,9 @@ impl PlantModel {
     }
 
     fn unknown(vr: ValueReference) -> ModelError {
-        ModelError::Computation(format!("heli_plant has no Real variable with value reference {vr}"))
+        ModelError::Computation(format!(
+            "heli_plant has no Real variable with value reference {vr}"
+        ))
     }
 }
 
@@ -193,7 +197,8 @@ impl Model for PlantModel {
     const INFO: ModelInfo = ModelInfo {
         model_name: "HeliPlant",
         model_identifier: "heli_plant",
-        description: "Model-scaled helicopter (X-Cell 60): 6-DOF rigid body with the full nonlinear \
+        description:
+            "Model-scaled helicopter (X-Cell 60): 6-DOF rigid body with the full nonlinear \
                       main/tail-rotor force and torque of Zou (2015), eqs. (3)-(7)",
         author: "HeliFMU",
         version: env!("CARGO_PKG_VERSION"),
@@ -241,7 +246,8 @@ impl Model for PlantModel {
     }
 
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
-        let slot = Self::slot(&mut self.params, &mut self.inputs, vr).ok_or_else(|| Self::unknown(vr))?;
+        let slot =
+            Self::slot(&mut self.params, &mut self.inputs, vr).ok_or_else(|| Self::unknown(vr))?;
         *slot = value;
         Ok(())
     }

@@ -1,0 +1,36 @@
+//! The checked-in modelDescription/HeliController.xml is what the code generates, and
+//! the variable table describes a valid FMI 2.0 interface.
+
+use heli_controller::ControllerModel;
+
+#[test]
+fn golden_model_description_matches_the_code() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../modelDescription/HeliController.xml"
+    );
+    let golden =
+        std::fs::read_to_string(path).expect("modelDescription/HeliController.xml is checked in");
+    let generated = fmi2_layer::model_description::<ControllerModel>();
+    assert!(
+        golden == generated,
+        "modelDescription/HeliController.xml differs from the code: run `cargo run --release -p build-fmu -- --bless`"
+    );
+}
+
+#[test]
+fn variable_table_is_valid() {
+    assert_eq!(
+        fmi2_layer::table::problems::<ControllerModel>(),
+        Vec::<String>::new()
+    );
+}
+
+#[test]
+fn guid_is_stable_and_in_the_xml() {
+    let guid = fmi2_layer::guid::<ControllerModel>();
+    assert_eq!(guid, fmi2_layer::guid::<ControllerModel>());
+    assert!(
+        fmi2_layer::model_description::<ControllerModel>().contains(&format!("guid=\"{guid}\""))
+    );
+}

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# All the tests: formatting and lints, the FMUs built and packaged, the Rust
+# tests (core, FMI layer, FMU crates, importer) and the Python tests (runner,
+# fmpy, SSP in fmpy and libcosim, Model Exchange against Co-Simulation).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets -- -D warnings
+cargo run --release -p build-fmu
+cargo build --release -p heli
+cargo test --workspace
+.venv/bin/python -m pytest -q runner/tests
+.venv/bin/python -m pytest -q tests/python
