@@ -136,6 +136,14 @@ impl fmt::Display for ModelError {
 
 impl std::error::Error for ModelError {}
 
+impl ModelError {
+    /// An error of the model's own core, reported by its message (use as
+    /// `.map_err(ModelError::from_display)`).
+    pub fn from_display(e: impl fmt::Display) -> ModelError {
+        ModelError::Computation(e.to_string())
+    }
+}
+
 /// What the FMI layer needs from a model. Methods on the stepping path
 /// (`get_*`, `set_*`, `do_step`, `get_derivatives`, state accessors) must not
 /// allocate.

@@ -5,7 +5,7 @@
 
 use fmi2_layer::model::{Model, ModelError, ModelInfo, ValueReference, Variable};
 use heli::controller::{ControlOutput, ControllerState, ControllerVector, CONTROLLER_STATES};
-use heli::{Controller, ControllerParams, HeliError, Measurement, RefPoint, ReferenceKind};
+use heli::{Controller, ControllerParams, Measurement, RefPoint, ReferenceKind};
 use serde::{Deserialize, Serialize};
 
 const M: Option<&str> = Some("m");
@@ -160,21 +160,6 @@ pub struct ControllerModel {
     outputs: Option<ControlOutput>,
 }
 
-fn model_error(e: HeliError) -> ModelError {
-    match e {
-        HeliError::InvalidParameter {
-            name,
-            value,
-            reason,
-        } => ModelError::InvalidValue {
-            name,
-            value,
-            reason,
-        },
-        other => ModelError::Computation(other.to_string()),
-    }
-}
-
 /// The parameter or input stored under `vr`.
 fn slot<'a>(
     params: &'a mut ControllerParams,
@@ -239,15 +224,15 @@ impl ControllerModel {
 
     fn configured_params(&self) -> Result<ControllerParams, ModelError> {
         let mut p = self.params;
-        p.reference = ReferenceKind::from_code(self.reference).map_err(model_error)?;
+        p.reference = ReferenceKind::from_code(self.reference).map_err(ModelError::from_display)?;
         Ok(p)
     }
 
     /// Before initialisation the controller follows the parameters.
     fn sync_params(&mut self) -> Result<(), ModelError> {
         if !self.initialized {
-            self.controller =
-                Controller::new(self.configured_params()?, self.time).map_err(model_error)?;
+            self.controller = Controller::new(self.configured_params()?, self.time)
+                .map_err(ModelError::from_display)?;
         }
         Ok(())
     }
@@ -260,7 +245,7 @@ impl ControllerModel {
         let out = self
             .controller
             .evaluate(self.time, &self.meas, &self.external)
-            .map_err(model_error)?;
+            .map_err(ModelError::from_display)?;
         self.outputs = Some(out);
         Ok(out)
     }
@@ -330,7 +315,7 @@ impl Model for ControllerModel {
     fn check_real(&self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
         let (mut params, mut meas, mut external) = (self.params, self.meas, self.external);
         *slot(&mut params, &mut meas, &mut external, vr).ok_or_else(|| Self::unknown(vr))? = value;
-        params.validate().map_err(model_error)
+        params.validate().map_err(ModelError::from_display)
     }
 
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
@@ -351,7 +336,7 @@ impl Model for ControllerModel {
         match vr {
             REFERENCE_VR => ReferenceKind::from_code(value)
                 .map(|_| ())
-                .map_err(model_error),
+                .map_err(ModelError::from_display),
             _ => Err(Self::unknown(vr)),
         }
     }
@@ -365,7 +350,8 @@ impl Model for ControllerModel {
 
     fn exit_initialization(&mut self, t0: f64) -> Result<(), ModelError> {
         self.time = t0;
-        self.controller = Controller::new(self.configured_params()?, t0).map_err(model_error)?;
+        self.controller =
+            Controller::new(self.configured_params()?, t0).map_err(ModelError::from_display)?;
         self.initialized = true;
         self.outputs = None;
         Ok(())
@@ -374,7 +360,7 @@ impl Model for ControllerModel {
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
         let mut next = self.controller.clone();
         next.do_step(t, h, &self.meas, &self.external)
-            .map_err(model_error)?;
+            .map_err(ModelError::from_display)?;
         self.controller = next;
         self.time = t + h;
         self.outputs = None;

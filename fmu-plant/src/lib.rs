@@ -5,7 +5,7 @@
 
 use fmi2_layer::model::{Model, ModelError, ModelInfo, ValueReference, Variable};
 use heli::plant::{Plant, PlantInputs, PlantState, PLANT_STATES};
-use heli::{HeliError, PlantParams};
+use heli::PlantParams;
 use serde::{Deserialize, Serialize};
 
 const M: Option<&str> = Some("m");
@@ -123,21 +123,6 @@ pub struct PlantModel {
     initialized: bool,
 }
 
-fn model_error(e: HeliError) -> ModelError {
-    match e {
-        HeliError::InvalidParameter {
-            name,
-            value,
-            reason,
-        } => ModelError::InvalidValue {
-            name,
-            value,
-            reason,
-        },
-        other => ModelError::Computation(other.to_string()),
-    }
-}
-
 impl PlantModel {
     /// The parameter or input stored under `vr`.
     fn slot<'a>(
@@ -181,7 +166,7 @@ impl PlantModel {
     /// Before initialisation the states follow the parameters.
     fn sync_initial_state(&mut self) -> Result<(), ModelError> {
         if !self.initialized {
-            self.plant = Plant::new(self.params, self.time).map_err(model_error)?;
+            self.plant = Plant::new(self.params, self.time).map_err(ModelError::from_display)?;
         }
         Ok(())
     }
@@ -242,7 +227,7 @@ impl Model for PlantModel {
         let (mut params, mut inputs) = (self.params, self.inputs);
         let slot = Self::slot(&mut params, &mut inputs, vr).ok_or_else(|| Self::unknown(vr))?;
         *slot = value;
-        params.validate().map_err(model_error)
+        params.validate().map_err(ModelError::from_display)
     }
 
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
@@ -254,14 +239,15 @@ impl Model for PlantModel {
 
     fn exit_initialization(&mut self, t0: f64) -> Result<(), ModelError> {
         self.time = t0;
-        self.plant = Plant::new(self.params, t0).map_err(model_error)?;
+        self.plant = Plant::new(self.params, t0).map_err(ModelError::from_display)?;
         self.initialized = true;
         Ok(())
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
         let mut next = self.plant.clone();
-        next.do_step(t, h, &self.inputs).map_err(model_error)?;
+        next.do_step(t, h, &self.inputs)
+            .map_err(ModelError::from_display)?;
         self.plant = next;
         self.time = t + h;
         Ok(())
