@@ -32,3 +32,23 @@ fn guid_is_stable_and_in_the_xml() {
     assert_eq!(guid, fmi2_layer::guid::<PlantModel>());
     assert!(fmi2_layer::model_description::<PlantModel>().contains(&format!("guid=\"{guid}\"")));
 }
+
+/// The table's starts are the core's defaults (written in two places: the
+/// table for the XML, `heli::params` for the math).
+#[test]
+fn table_starts_equal_the_core_defaults() {
+    use fmi2_layer::{Model, VarType};
+    let mut model = <PlantModel as Model>::new();
+    for v in <PlantModel as Model>::INFO.variables {
+        let Some(start) = v.start else { continue };
+        let value = match v.var_type {
+            VarType::Real => model.get_real(v.value_reference).unwrap(),
+            VarType::Integer => model.get_integer(v.value_reference).unwrap() as f64,
+        };
+        assert_eq!(
+            value, start,
+            "{}: core default {value}, table start {start}",
+            v.name
+        );
+    }
+}
