@@ -1,0 +1,149 @@
+//! Through the exported C ABI of the built shared libraries, loaded with
+//! dlopen as a master does (build them first:
+//! `cargo build --release -p fmu-controller -p fmu-plant`).
+
+mod common;
+
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use heli_benches::{controller_path, plant_path, Fmu, FmuState, Instance};
+
+const H: f64 = 1e-3;
+const STOP: f64 = 1e9;
+/// Steps between untimed resets to the initial state (10 s of model time).
+const CHUNK: u64 = 10_000;
+
+/// Plant outputs that feed the controller (p, v, R, ω: vr 200..=217).
+const PLANT_TO_CONTROLLER: usize = 18;
+/// Controller outputs that feed the plant (T_m, T_t, a_s, b_s).
+const CONTROLLER_TO_PLANT: usize = 4;
+
+fn saved(inst: &Instance<'_>) -> FmuState {
+    let mut s = None;
+    inst.get_state(&mut s);
+    s.unwrap()
+}
+
+fn per_fmu(c: &mut Criterion, label: &str, fmu: &Fmu) {
+    c.bench_function(&format!("c_abi/{label} instantiate+initialise"), |b| {
+        b.iter_custom(|iters| {
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let start = Instant::now();
+                let inst = fmu.instantiate_initialised(black_box("bench"), 0.0, STOP);
+                total += start.elapsed();
+                drop(inst); // fmi2FreeInstance, untimed
+            }
+            total
+        })
+    });
+
+    let inst = fmu.instantiate_initialised("bench", 0.0, STOP);
+    let outputs = fmu.vrs("output");
+    let inputs = fmu.vrs("input");
+    let mut out = vec![0.0; outputs.len()];
+    let mut inp = vec![0.0; inputs.len()];
+    // Inputs at their start values, read back so setting them changes nothing.
+    for (v, x) in inputs.iter().zip(inp.iter_mut()) {
+        inst.get_real(std::slice::from_ref(v), std::slice::from_mut(x));
+    }
+    c.bench_function(
+        &format!("c_abi/{label} fmi2GetReal all {} outputs", outputs.len()),
+        |b| b.iter(|| inst.get_real(black_box(&outputs), black_box(&mut out))),
+    );
+    c.bench_function(
+        &format!("c_abi/{label} fmi2SetReal all {} inputs", inputs.len()),
+        |b| b.iter(|| inst.set_real(black_box(&inputs), black_box(&inp))),
+    );
+    let mut state = Some(saved(&inst));
+    c.bench_function(
+        &format!("c_abi/{label} fmi2GetFMUstate+fmi2SetFMUstate"),
+        |b| {
+            b.iter(|| {
+                inst.get_state(&mut state);
+                inst.set_state(state.as_ref().unwrap());
+            })
+        },
+    );
+    inst.free_state(state.take().unwrap());
+}
+
+fn controller_step(c: &mut Criterion, ctl_fmu: &Fmu, plant_fmu: &Fmu) {
+    // Controller inputs: the plant's initial outputs.
+    let plant = plant_fmu.instantiate_initialised("plant", 0.0, STOP);
+    let p_out = plant_fmu.vrs("output");
+    let mut meas = vec![0.0; p_out.len()];
+    plant.get_real(&p_out, &mut meas);
+    let ctl = ctl_fmu.instantiate_initialised("controller", 0.0, STOP);
+    let c_in = ctl_fmu.vrs("input");
+    ctl.set_real(&c_in[..PLANT_TO_CONTROLLER], &meas[..PLANT_TO_CONTROLLER]);
+    let c_out = ctl_fmu.vrs("output");
+    let mut u = vec![0.0; c_out.len()];
+    ctl.get_real(&c_out, &mut u);
+    ctl.do_step(0.0, H); // arms the command filter
+    let start = saved(&ctl);
+    let coupled = &c_out[..CONTROLLER_TO_PLANT];
+    c.bench_function("c_abi/controller getReal 4 outputs + doStep 1ms", |b| {
+        b.iter_custom(|iters| {
+            common::chunked(
+                iters,
+                CHUNK,
+                &mut u,
+                |_| ctl.set_state(&start),
+                |u, k| {
+                    ctl.get_real(coupled, u);
+                    ctl.do_step(H * (k + 1) as f64, H);
+                },
+            )
+        })
+    });
+    c.bench_function("c_abi/controller getReal all outputs + doStep 1ms", |b| {
+        b.iter_custom(|iters| {
+            common::chunked(
+                iters,
+                CHUNK,
+                &mut u,
+                |_| ctl.set_state(&start),
+                |u, k| {
+                    ctl.get_real(&c_out, u);
+                    ctl.do_step(H * (k + 1) as f64, H);
+                },
+            )
+        })
+    });
+    ctl.free_state(start);
+
+    // Plant doStep at 1 ms with the controller's first command held.
+    let p_in = plant_fmu.vrs("input");
+    plant.set_real(&p_in[..CONTROLLER_TO_PLANT], &u[..CONTROLLER_TO_PLANT]);
+    let start = saved(&plant);
+    c.bench_function("c_abi/plant doStep 1ms", |b| {
+        b.iter_custom(|iters| {
+            common::chunked(
+                iters,
+                CHUNK,
+                &mut (),
+                |_| plant.set_state(&start),
+                |_, k| plant.do_step(H * k as f64, H),
+            )
+        })
+    });
+    plant.free_state(start);
+}
+
+fn benches(c: &mut Criterion) {
+    let ctl = Fmu::load(&controller_path());
+    let plant = Fmu::load(&plant_path());
+    per_fmu(c, "controller", &ctl);
+    per_fmu(c, "plant", &plant);
+    controller_step(c, &ctl, &plant);
+}
+
+criterion_group! {
+    name = c_abi;
+    config = common::config();
+    targets = benches
+}
+criterion_main!(c_abi);

@@ -1,0 +1,111 @@
+//! The default experiment (60 s at 1 kHz; 5 s with BENCH_QUICK=1) through
+//! the C ABI of both FMUs, coupled as a Co-Simulation master couples them:
+//! plant getReal outputs -> controller setReal inputs -> controller getReal
+//! outputs -> plant setReal inputs -> doStep controller -> doStep plant.
+//! Prints the wall time of the stepping loop (median of 5 runs; 1 in quick
+//! mode) and the real-time factor; the in-process core loop
+//! (`heli::sim::run`) is timed alongside for the FMI overhead.
+
+use std::time::{Duration, Instant};
+
+use heli::sim::SimConfig;
+use heli::{ControllerParams, PlantParams};
+use heli_benches::{controller_path, plant_path, quick, Fmu};
+
+const H: f64 = 1e-3;
+
+/// One closed-loop run; returns the loop's wall time and the final position.
+fn fmu_run(ctl_fmu: &Fmu, plant_fmu: &Fmu, stop: f64) -> (Duration, [f64; 3]) {
+    let ctl = ctl_fmu.instantiate_initialised("controller", 0.0, stop);
+    let plant = plant_fmu.instantiate_initialised("plant", 0.0, stop);
+    let meas_vr: Vec<u32> = (200..=217).collect(); // plant p, v, R, ω
+    let meas_in_vr: Vec<u32> = (100..=117).collect(); // controller p, v, R, ω
+    let cmd_vr: Vec<u32> = (200..=203).collect(); // controller T_m, T_t, a_s, b_s
+    let cmd_in_vr: Vec<u32> = (100..=103).collect(); // plant T_m, T_t, a_s, b_s
+    let mut meas = [0.0; 18];
+    let mut cmd = [0.0; 4];
+    let n = (stop / H).round() as u64;
+    let start = Instant::now();
+    for k in 0..n {
+        let t = k as f64 * H;
+        plant.get_real(&meas_vr, &mut meas);
+        ctl.set_real(&meas_in_vr, &meas);
+        ctl.get_real(&cmd_vr, &mut cmd);
+        plant.set_real(&cmd_in_vr, &cmd);
+        ctl.do_step(t, H);
+        plant.do_step(t, H);
+    }
+    let wall = start.elapsed();
+    plant.get_real(&meas_vr[..3], &mut meas[..3]);
+    (wall, [meas[0], meas[1], meas[2]])
+}
+
+fn core_run(stop: f64) -> (Duration, [f64; 3]) {
+    let config = SimConfig {
+        stop_time: stop,
+        output_every: usize::MAX,
+        ..SimConfig::default()
+    };
+    let mut last = [0.0; 3];
+    let start = Instant::now();
+    heli::sim::run(
+        PlantParams::default(),
+        ControllerParams::default(),
+        &config,
+        |s| last = s.plant.meas.p.into(),
+    )
+    .expect("core closed loop");
+    (start.elapsed(), last)
+}
+
+fn median(mut v: Vec<Duration>) -> Duration {
+    v.sort();
+    v[v.len() / 2]
+}
+
+fn report(label: &str, stop: f64, runs: Vec<Duration>, p: [f64; 3]) {
+    let all: Vec<String> = runs
+        .iter()
+        .map(|d| format!("{:.2}", d.as_secs_f64() * 1e3))
+        .collect();
+    let m = median(runs);
+    println!(
+        "{label}: {stop} s at 1 kHz: median wall {:.2} ms over {} run(s) [{} ms], \
+         real-time factor {:.0}x, {:.0} ns/step; final p = ({:.4}, {:.4}, {:.4})",
+        m.as_secs_f64() * 1e3,
+        all.len(),
+        all.join(", "),
+        stop / m.as_secs_f64(),
+        m.as_secs_f64() * 1e9 / (stop / H),
+        p[0],
+        p[1],
+        p[2],
+    );
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; a filter argument selects nothing here.
+    let (stop, runs) = if quick() { (5.0, 1) } else { (60.0, 5) };
+    let ctl = Fmu::load(&controller_path());
+    let plant = Fmu::load(&plant_path());
+    let mut walls = Vec::new();
+    let mut p = [0.0; 3];
+    for _ in 0..runs {
+        let (w, q) = fmu_run(&ctl, &plant, stop);
+        walls.push(w);
+        p = q;
+    }
+    report("closed loop via C ABI (2 FMUs)", stop, walls, p);
+    let mut walls = Vec::new();
+    for _ in 0..runs {
+        let (w, q) = core_run(stop);
+        walls.push(w);
+        p = q;
+    }
+    report(
+        "closed loop in-process core (heli::sim::run)",
+        stop,
+        walls,
+        p,
+    );
+}
