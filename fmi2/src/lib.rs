@@ -8,6 +8,7 @@ pub mod export;
 pub mod instance;
 pub mod library;
 pub mod logging;
+pub mod master;
 pub mod model;
 pub mod rows;
 pub mod state;
