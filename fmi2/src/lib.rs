@@ -13,6 +13,7 @@ pub mod model;
 pub mod rows;
 pub mod state;
 pub mod table;
+pub mod testing;
 pub mod units;
 pub mod xml;
 

@@ -1,56 +1,22 @@
-//! The checked-in modelDescription/HeliController.xml is what the code generates, and
-//! the variable table describes a valid FMI 2.0 interface.
+//! modelDescription/HeliController.xml is what the code generates, the table is a
+//! valid FMI 2.0 interface, and its starts are the core's defaults.
 
 use heli_controller::ControllerModel;
 
 #[test]
 fn golden_model_description_matches_the_code() {
-    let path = concat!(
+    fmi2_layer::testing::assert_golden_model_description::<ControllerModel>(concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../modelDescription/HeliController.xml"
-    );
-    let golden =
-        std::fs::read_to_string(path).expect("modelDescription/HeliController.xml is checked in");
-    let generated = fmi2_layer::model_description::<ControllerModel>();
-    assert!(
-        golden == generated,
-        "modelDescription/HeliController.xml differs from the code: run `cargo run --release -p build-fmu -- --bless`"
-    );
+    ));
 }
 
 #[test]
 fn variable_table_is_valid() {
-    assert_eq!(
-        fmi2_layer::table::problems::<ControllerModel>(),
-        Vec::<String>::new()
-    );
+    fmi2_layer::testing::assert_table_valid::<ControllerModel>();
 }
 
-#[test]
-fn guid_is_stable_and_in_the_xml() {
-    let guid = fmi2_layer::guid::<ControllerModel>();
-    assert_eq!(guid, fmi2_layer::guid::<ControllerModel>());
-    assert!(
-        fmi2_layer::model_description::<ControllerModel>().contains(&format!("guid=\"{guid}\""))
-    );
-}
-
-/// The table's starts are the core's defaults (written in two places: the
-/// table for the XML, `heli::params` for the math).
 #[test]
 fn table_starts_equal_the_core_defaults() {
-    use fmi2_layer::{Model, VarType};
-    let mut model = <ControllerModel as Model>::new();
-    for v in <ControllerModel as Model>::INFO.variables {
-        let Some(start) = v.start else { continue };
-        let value = match v.var_type {
-            VarType::Real => model.get_real(v.value_reference).unwrap(),
-            VarType::Integer => model.get_integer(v.value_reference).unwrap() as f64,
-        };
-        assert_eq!(
-            value, start,
-            "{}: core default {value}, table start {start}",
-            v.name
-        );
-    }
+    fmi2_layer::testing::assert_starts_are_model_defaults::<ControllerModel>();
 }
