@@ -5,6 +5,7 @@
 
 pub mod controller;
 pub mod error;
+pub mod hifi;
 pub mod integrator;
 pub mod params;
 pub mod plant;
