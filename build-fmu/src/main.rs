@@ -1,6 +1,8 @@
 //! `build-fmu`: builds the FMU cdylibs in release mode and packages
-//! `dist/HeliController.fmu`, `dist/HeliPlant.fmu` and the SSP system
-//! `dist/HeliClosedLoop.ssp`, then checks what it wrote.
+//! `dist/HeliController.fmu`, `dist/HeliPlant.fmu`, `dist/HeliPlantHiFi.fmu`
+//! and the SSP systems `dist/HeliClosedLoop.ssp` (controller + HeliPlant) and
+//! `dist/HeliClosedLoopHiFi.ssp` (the same controller + HeliPlantHiFi), then
+//! checks what it wrote.
 //!
 //! The modelDescription.xml is read from the built library itself (the FMI
 //! layer generates it from the variable table), so archive and binary cannot
@@ -47,6 +49,15 @@ pub const FMUS: &[FmuCrate] = &[
             "The model-scaled helicopter (X-Cell 60 data of Gavrilets 2003): 6-DOF rigid body \
                   with the full nonlinear main- and tail-rotor force and torque, eqs. (3)-(7) of \
                   Zou (2015), and an optional mass drop.",
+    },
+    FmuCrate {
+        package: "fmu-plant-hifi",
+        model_identifier: "heli_plant_hifi",
+        name: "HeliPlantHiFi",
+        summary: "A higher-fidelity X-Cell 60 with HeliPlant's whole interface: the same rigid \
+                  body and rotor plus first-order tip-path-plane flapping (tau_e = 16/(gamma_fb \
+                  Omega)), thrust lags and limits, fuselage drag with earth-frame wind inputs and \
+                  seeded gusts, and seeded sensor noise and latency, each switched by a parameter.",
     },
 ];
 
@@ -332,12 +343,15 @@ fn run() -> Result<(), String> {
         built.push(package(&root, &opts, fmu)?);
     }
     readme_tables(&root, &opts, &built)?;
-    let ssp_path = opts.out.join("HeliClosedLoop.ssp");
-    ssp::write_closed_loop(&ssp_path, "HeliClosedLoop", &built)?;
-    println!(
-        "wrote    {}: SystemStructure.ssd + resources/*.fmu; checked",
-        ssp_path.display()
-    );
+    // (controller, plant) of each closed loop, by position in FMUS.
+    for (name, plant) in [("HeliClosedLoop", 1), ("HeliClosedLoopHiFi", 2)] {
+        let ssp_path = opts.out.join(format!("{name}.ssp"));
+        ssp::write_closed_loop(&ssp_path, name, &[built[0].clone(), built[plant].clone()])?;
+        println!(
+            "wrote    {}: SystemStructure.ssd + resources/*.fmu; checked",
+            ssp_path.display()
+        );
+    }
     Ok(())
 }
 

@@ -1,4 +1,4 @@
-//! `HeliClosedLoop.ssp`: an SSP 1.0 archive with the controller and a plant
+//! `HeliClosedLoop.ssp` and `HeliClosedLoopHiFi.ssp`: an SSP 1.0 archive with the controller and a plant
 //! connected by name, the FMUs under `resources/`, and the default experiment
 //! (with the Open Simulation Platform's fixed-step annotation for libcosim).
 

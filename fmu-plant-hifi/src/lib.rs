@@ -1,0 +1,490 @@
+//! `HeliPlantHiFi.fmu` (modelIdentifier `heli_plant_hifi`): the X-Cell 60 of
+//! `HeliPlant.fmu` with the higher-fidelity effects of `heli::hifi`
+//! (tip-path-plane flapping, thrust lags and limits, fuselage drag with wind
+//! and gusts, sensor noise and latency), each switched by a parameter.
+//!
+//! The first 80 rows of the table are HeliPlant's, in the same order with the
+//! same value references, so every input and output of HeliPlant.fmu exists
+//! here under the same name, unit, causality and start
+//! (`tests/model_description.rs` checks this against
+//! `modelDescription/HeliPlant.xml`); the extra rows follow.
+
+use fmi2_layer::model::{Model, ModelError, ModelInfo, ValueReference, Variable};
+use heli::hifi::{
+    HiFiInputs, HiFiParams, HiFiPlant, HiFiState, HiFiVector, SensorParams, Sensors, HIFI_STATES,
+};
+use heli::plant::PlantState;
+use serde::{Deserialize, Serialize};
+
+const M: Option<&str> = Some("m");
+const MPS: Option<&str> = Some("m/s");
+const RAD: Option<&str> = Some("rad");
+const RPS: Option<&str> = Some("rad/s");
+const N: Option<&str> = Some("N");
+const NM: Option<&str> = Some("N.m");
+const S: Option<&str> = Some("s");
+const NONE: Option<&str> = None;
+
+// Value references of the states (outputs) and inputs the structure names.
+const V: [ValueReference; 3] = [203, 204, 205];
+const R: [ValueReference; 9] = [206, 207, 208, 209, 210, 211, 212, 213, 214];
+/// der(v) depends on v (drag), R, the rotor inputs (when their lags are off),
+/// F_ext, the wind and the rotor states.
+const DV_DEPS: [ValueReference; 26] = [
+    203, 204, 205, 206, 207, 208, 209, 210, 211, 212, 213, 214, 100, 101, 102, 103, 104, 105, 106,
+    110, 111, 112, 222, 223, 224, 225,
+];
+/// der(R) depends on R and ω.
+const DR_DEPS: [ValueReference; 12] = [206, 207, 208, 209, 210, 211, 212, 213, 214, 215, 216, 217];
+/// der(ω) depends on ω, the rotor inputs and states and τ_ext.
+const DW_DEPS: [ValueReference; 14] = [
+    215, 216, 217, 100, 101, 102, 103, 107, 108, 109, 222, 223, 224, 225,
+];
+
+/// HeliPlant.fmu's 80 rows (der(v), der(ω) with the dependencies above).
+#[rustfmt::skip]
+const COMMON: [Variable; 80] = [
+    Variable::parameter(0, "m", 8.2, Some("kg"), "mass m"),
+    Variable::parameter(1, "J_x", 0.18, Some("kg.m2"), "roll moment of inertia J_x"),
+    Variable::parameter(2, "J_y", 0.34, Some("kg.m2"), "pitch moment of inertia J_y"),
+    Variable::parameter(3, "J_z", 0.28, Some("kg.m2"), "yaw moment of inertia J_z"),
+    Variable::parameter(4, "g", 9.81, Some("m/s2"), "gravitational acceleration g"),
+    Variable::parameter(5, "h_m", 0.235, M, "main-rotor hub above the c.g. h_m"),
+    Variable::parameter(6, "l_m", 0.0, M, "main-rotor hub ahead of the c.g. l_m"),
+    Variable::parameter(7, "h_t", 0.08, M, "tail rotor above the c.g. h_t"),
+    Variable::parameter(8, "l_t", 0.91, M, "tail rotor behind the c.g. l_t"),
+    Variable::parameter(9, "L_b", 54.0, Some("N.m/rad"), "hub torsional stiffness, roll, L_b"),
+    Variable::parameter(10, "M_a", 54.0, Some("N.m/rad"), "hub torsional stiffness, pitch, M_a"),
+    Variable::parameter(11, "C_m", 0.002785, NONE, "main-rotor torque coefficient C_m of (7) [N^-0.5 m]"),
+    Variable::parameter(12, "D_m", 4.289, NM, "main-rotor profile torque D_m of (7)"),
+    Variable::parameter(13, "C_t", 0.003563, NONE, "tail-rotor torque coefficient C_t of (7) [N^-0.5 m]"),
+    Variable::parameter(14, "D_t", 0.03687, NM, "tail-rotor profile torque D_t of (7)"),
+    Variable::parameter(15, "p0_x", 5.0, M, "initial position x, earth frame"),
+    Variable::parameter(16, "p0_y", 5.0, M, "initial position y, earth frame"),
+    Variable::parameter(17, "p0_z", 0.0, M, "initial position z (up), earth frame"),
+    Variable::parameter(18, "v0_x", 0.0, MPS, "initial velocity x, earth frame"),
+    Variable::parameter(19, "v0_y", 0.0, MPS, "initial velocity y, earth frame"),
+    Variable::parameter(20, "v0_z", 0.0, MPS, "initial velocity z, earth frame"),
+    Variable::parameter(21, "omega0_x", 0.0, RPS, "initial body rate x"),
+    Variable::parameter(22, "omega0_y", 0.0, RPS, "initial body rate y"),
+    Variable::parameter(23, "omega0_z", 0.0, RPS, "initial body rate z"),
+    Variable::parameter(24, "phi0", 0.0, RAD, "initial roll (ZYX Euler)"),
+    Variable::parameter(25, "theta0", 0.0, RAD, "initial pitch (ZYX Euler)"),
+    Variable::parameter(26, "psi0", 0.0, RAD, "initial yaw (ZYX Euler)"),
+    Variable::parameter(27, "mass_drop_time", 30.0, Some("s"), "time of the mass drop"),
+    Variable::parameter(28, "mass_drop_fraction", 0.4, NONE, "fraction of m lost at mass_drop_time (0 disables) [1]"),
+    Variable::parameter(29, "solver_step", 0.001, Some("s"), "largest RK4 substep inside doStep"),
+    Variable::input(100, "T_m", 80.442, N, "main-rotor thrust T_m"),
+    Variable::input(101, "T_t", 6.921, N, "tail-rotor thrust T_t"),
+    Variable::input(102, "a_s", 0.0, RAD, "longitudinal flapping angle a_s"),
+    Variable::input(103, "b_s", 0.0, RAD, "lateral flapping angle b_s"),
+    Variable::input(104, "F_ext_x", 0.0, N, "external force x, earth frame"),
+    Variable::input(105, "F_ext_y", 0.0, N, "external force y, earth frame"),
+    Variable::input(106, "F_ext_z", 0.0, N, "external force z, earth frame"),
+    Variable::input(107, "tau_ext_x", 0.0, NM, "external torque x, body frame"),
+    Variable::input(108, "tau_ext_y", 0.0, NM, "external torque y, body frame"),
+    Variable::input(109, "tau_ext_z", 0.0, NM, "external torque z, body frame"),
+    Variable::output(200, "p_x", M, "position x, earth frame", &[200]),
+    Variable::output(201, "p_y", M, "position y, earth frame", &[201]),
+    Variable::output(202, "p_z", M, "position z (up), earth frame", &[202]),
+    Variable::output(203, "v_x", MPS, "velocity x, earth frame", &[203]),
+    Variable::output(204, "v_y", MPS, "velocity y, earth frame", &[204]),
+    Variable::output(205, "v_z", MPS, "velocity z, earth frame", &[205]),
+    Variable::output(206, "R_11", NONE, "rotation body to earth, row 1 column 1", &[206]),
+    Variable::output(207, "R_12", NONE, "rotation body to earth, row 1 column 2", &[207]),
+    Variable::output(208, "R_13", NONE, "rotation body to earth, row 1 column 3", &[208]),
+    Variable::output(209, "R_21", NONE, "rotation body to earth, row 2 column 1", &[209]),
+    Variable::output(210, "R_22", NONE, "rotation body to earth, row 2 column 2", &[210]),
+    Variable::output(211, "R_23", NONE, "rotation body to earth, row 2 column 3", &[211]),
+    Variable::output(212, "R_31", NONE, "rotation body to earth, row 3 column 1", &[212]),
+    Variable::output(213, "R_32", NONE, "rotation body to earth, row 3 column 2", &[213]),
+    Variable::output(214, "R_33", NONE, "rotation body to earth, row 3 column 3", &[214]),
+    Variable::output(215, "omega_x", RPS, "body angular velocity x", &[215]),
+    Variable::output(216, "omega_y", RPS, "body angular velocity y", &[216]),
+    Variable::output(217, "omega_z", RPS, "body angular velocity z", &[217]),
+    Variable::output(218, "phi", RAD, "roll angle (ZYX Euler), for plots", &R),
+    Variable::output(219, "theta", RAD, "pitch angle (ZYX Euler), for plots", &R),
+    Variable::output(220, "psi", RAD, "yaw angle (ZYX Euler), for plots", &R),
+    Variable::output(221, "mass", Some("kg"), "current mass (after the mass drop m (1 - mass_drop_fraction))", &[]),
+    Variable::derivative(300, "der(p_x)", 200, MPS, "derivative of p_x", &[V[0]]),
+    Variable::derivative(301, "der(p_y)", 201, MPS, "derivative of p_y", &[V[1]]),
+    Variable::derivative(302, "der(p_z)", 202, MPS, "derivative of p_z", &[V[2]]),
+    Variable::derivative(303, "der(v_x)", 203, Some("m/s2"), "derivative of v_x", &DV_DEPS),
+    Variable::derivative(304, "der(v_y)", 204, Some("m/s2"), "derivative of v_y", &DV_DEPS),
+    Variable::derivative(305, "der(v_z)", 205, Some("m/s2"), "derivative of v_z", &DV_DEPS),
+    Variable::derivative(306, "der(R_11)", 206, Some("1/s"), "derivative of R_11", &DR_DEPS),
+    Variable::derivative(307, "der(R_12)", 207, Some("1/s"), "derivative of R_12", &DR_DEPS),
+    Variable::derivative(308, "der(R_13)", 208, Some("1/s"), "derivative of R_13", &DR_DEPS),
+    Variable::derivative(309, "der(R_21)", 209, Some("1/s"), "derivative of R_21", &DR_DEPS),
+    Variable::derivative(310, "der(R_22)", 210, Some("1/s"), "derivative of R_22", &DR_DEPS),
+    Variable::derivative(311, "der(R_23)", 211, Some("1/s"), "derivative of R_23", &DR_DEPS),
+    Variable::derivative(312, "der(R_31)", 212, Some("1/s"), "derivative of R_31", &DR_DEPS),
+    Variable::derivative(313, "der(R_32)", 213, Some("1/s"), "derivative of R_32", &DR_DEPS),
+    Variable::derivative(314, "der(R_33)", 214, Some("1/s"), "derivative of R_33", &DR_DEPS),
+    Variable::derivative(315, "der(omega_x)", 215, Some("rad/s2"), "derivative of omega_x", &DW_DEPS),
+    Variable::derivative(316, "der(omega_y)", 216, Some("rad/s2"), "derivative of omega_y", &DW_DEPS),
+    Variable::derivative(317, "der(omega_z)", 217, Some("rad/s2"), "derivative of omega_z", &DW_DEPS),
+];
+
+/// The hi-fi plant's own rows: effect parameters, wind inputs, gusts, rotor states.
+#[rustfmt::skip]
+const EXTRA: [Variable; 36] = [
+    Variable::parameter(30, "rho", 1.225, Some("kg/m3"), "air density rho (Gavrilets 2003)"),
+    Variable::parameter(31, "Omega_mr", 167.0, RPS, "main-rotor speed Omega, for tau_e = 16/(gamma_fb Omega)"),
+    Variable::parameter(32, "gamma_fb", 0.8, NONE, "Lock number of the stabilizer bar gamma_fb [1]"),
+    Variable::parameter(33, "flap_tau_scale", 1.0, NONE, "multiplier of the flapping time constant tau_e = 16/(gamma_fb Omega) = 0.12 s (0 disables the flapping dynamics) [1]"),
+    Variable::parameter(34, "flap_max", 0.35, RAD, "flapping limit |a_s|, |b_s| (0 disables)"),
+    Variable::parameter(35, "tau_T_m", 0.04, S, "main-rotor thrust lag (Pitt-Peters inflow at hover; 0 disables)"),
+    Variable::parameter(36, "tau_T_t", 0.02, S, "tail-rotor thrust lag (pitch servo; 0 disables)"),
+    Variable::parameter(37, "T_m_max", 160.0, N, "main-rotor thrust limit |T_m| (0 disables)"),
+    Variable::parameter(38, "T_t_max", 25.0, N, "tail-rotor thrust limit |T_t| (0 disables)"),
+    Variable::parameter(39, "S_x", 0.1, Some("m2"), "fuselage drag area, body x (0 disables)"),
+    Variable::parameter(40, "S_y", 0.22, Some("m2"), "fuselage drag area, body y (0 disables)"),
+    Variable::parameter(41, "S_z", 0.15, Some("m2"), "fuselage drag area, body z (0 disables)"),
+    Variable::parameter(42, "turb_sigma", 0.0, MPS, "gust standard deviation per earth axis (0 disables turbulence)"),
+    Variable::parameter(43, "turb_tau", 1.0, S, "gust correlation time (first-order Gauss-Markov)"),
+    Variable::parameter(44, "turb_dt", 0.01, S, "gust sample interval; gusts are constant in between (time events)"),
+    Variable::integer_parameter(45, "turb_seed", 1, 0, i32::MAX, "seed of the gust sequence"),
+    Variable::parameter(46, "noise_p", 0.0, M, "position noise standard deviation (Co-Simulation only; 0 disables)"),
+    Variable::parameter(47, "noise_v", 0.0, MPS, "velocity noise standard deviation (Co-Simulation only; 0 disables)"),
+    Variable::parameter(48, "noise_att", 0.0, RAD, "attitude noise standard deviation, R exp(delta^x) (Co-Simulation only; 0 disables)"),
+    Variable::parameter(49, "noise_omega", 0.0, RPS, "body-rate noise standard deviation (Co-Simulation only; 0 disables)"),
+    Variable::parameter(50, "latency", 0.0, S, "output latency, quantised to communication points (Co-Simulation only; 0 disables)"),
+    Variable::integer_parameter(51, "noise_seed", 2, 0, i32::MAX, "seed of the sensor noise"),
+    Variable::input(110, "wind_x", 0.0, MPS, "wind velocity x, earth frame"),
+    Variable::input(111, "wind_y", 0.0, MPS, "wind velocity y, earth frame"),
+    Variable::input(112, "wind_z", 0.0, MPS, "wind velocity z (up), earth frame"),
+    Variable::output(226, "gust_x", MPS, "turbulence gust x, earth frame (piecewise constant)", &[]),
+    Variable::output(227, "gust_y", MPS, "turbulence gust y, earth frame (piecewise constant)", &[]),
+    Variable::output(228, "gust_z", MPS, "turbulence gust z, earth frame (piecewise constant)", &[]),
+    Variable::local(222, "a_flap", RAD, "tip-path-plane flapping a (state; the limited a_s when the flapping dynamics are off)"),
+    Variable::local(223, "b_flap", RAD, "tip-path-plane flapping b (state; the limited b_s when the flapping dynamics are off)"),
+    Variable::local(224, "T_m_rotor", N, "main-rotor thrust acting (state; the limited T_m when its lag is off)"),
+    Variable::local(225, "T_t_rotor", N, "tail-rotor thrust acting (state; the limited T_t when its lag is off)"),
+    Variable::derivative(318, "der(a_flap)", 222, Some("rad/s"), "derivative of a_flap", &[222, 102]),
+    Variable::derivative(319, "der(b_flap)", 223, Some("rad/s"), "derivative of b_flap", &[223, 103]),
+    Variable::derivative(320, "der(T_m_rotor)", 224, NONE, "derivative of T_m_rotor [N/s]", &[224, 100]),
+    Variable::derivative(321, "der(T_t_rotor)", 225, NONE, "derivative of T_t_rotor [N/s]", &[225, 101]),
+];
+
+/// `a` then `b`, evaluated at compile time.
+const fn concat<const A: usize, const B: usize, const C: usize>(
+    a: [Variable; A],
+    b: [Variable; B],
+) -> [Variable; C] {
+    assert!(A + B == C, "concat: C must be A + B");
+    let mut out = [Variable::EMPTY; C];
+    let mut i = 0;
+    while i < A {
+        out[i] = a[i];
+        i += 1;
+    }
+    while i < C {
+        out[i] = b[i - A];
+        i += 1;
+    }
+    out
+}
+
+const ALL: [Variable; 116] = concat(COMMON, EXTRA);
+/// The table: HeliPlant's rows, then the hi-fi rows.
+pub const VARIABLES: &[Variable] = &ALL;
+/// How many leading rows are HeliPlant's.
+pub const HELI_PLANT_ROWS: usize = COMMON.len();
+
+/// The hi-fi plant instance data: parameters, held inputs, the core plant and
+/// the sensors.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PlantHiFiModel {
+    params: HiFiParams,
+    sensor_params: SensorParams,
+    inputs: HiFiInputs,
+    plant: HiFiPlant,
+    sensors: Sensors,
+    /// Model Exchange time (Co-Simulation time is the layer's).
+    time: f64,
+    initialized: bool,
+    /// Co-Simulation has stepped: outputs are the sensors' (noise, latency).
+    /// Model Exchange never steps, so its outputs are the true states.
+    stepped: bool,
+}
+
+impl PlantHiFiModel {
+    /// The Real parameter or input stored under `vr`.
+    fn slot<'a>(
+        params: &'a mut HiFiParams,
+        sensors: &'a mut SensorParams,
+        inputs: &'a mut HiFiInputs,
+        vr: ValueReference,
+    ) -> Option<&'a mut f64> {
+        let pp = &mut params.plant;
+        let b = &mut pp.body;
+        let r = &mut pp.rotor;
+        let u = &mut inputs.plant;
+        Some(match vr {
+            0 => &mut b.m,
+            1..=3 => &mut b.j[(vr - 1) as usize],
+            4 => &mut b.g,
+            5 => &mut r.h_m,
+            6 => &mut r.l_m,
+            7 => &mut r.h_t,
+            8 => &mut r.l_t,
+            9 => &mut r.l_b,
+            10 => &mut r.m_a,
+            11 => &mut r.c_m,
+            12 => &mut r.d_m,
+            13 => &mut r.c_t,
+            14 => &mut r.d_t,
+            15..=17 => &mut pp.p0[(vr - 15) as usize],
+            18..=20 => &mut pp.v0[(vr - 18) as usize],
+            21..=23 => &mut pp.omega0[(vr - 21) as usize],
+            24..=26 => &mut pp.euler0[(vr - 24) as usize],
+            27 => &mut pp.mass_drop_time,
+            28 => &mut pp.mass_drop_fraction,
+            29 => &mut pp.solver_step,
+            30 => &mut params.rho,
+            31 => &mut params.omega_mr,
+            32 => &mut params.gamma_fb,
+            33 => &mut params.flap_tau_scale,
+            34 => &mut params.flap_max,
+            35 => &mut params.tau_t_m,
+            36 => &mut params.tau_t_t,
+            37 => &mut params.t_m_max,
+            38 => &mut params.t_t_max,
+            39..=41 => &mut params.drag_area[(vr - 39) as usize],
+            42 => &mut params.turb_sigma,
+            43 => &mut params.turb_tau,
+            44 => &mut params.turb_dt,
+            46 => &mut sensors.noise_p,
+            47 => &mut sensors.noise_v,
+            48 => &mut sensors.noise_att,
+            49 => &mut sensors.noise_omega,
+            50 => &mut sensors.latency,
+            100 => &mut u.t_m,
+            101 => &mut u.t_t,
+            102 => &mut u.a_s,
+            103 => &mut u.b_s,
+            104..=106 => &mut u.f_ext[(vr - 104) as usize],
+            107..=109 => &mut u.tau_ext[(vr - 107) as usize],
+            110..=112 => &mut inputs.wind[(vr - 110) as usize],
+            _ => return None,
+        })
+    }
+
+    /// The Integer parameter (a seed) stored under `vr`.
+    fn seed<'a>(
+        params: &'a mut HiFiParams,
+        sensors: &'a mut SensorParams,
+        vr: ValueReference,
+    ) -> Option<&'a mut u32> {
+        match vr {
+            45 => Some(&mut params.turb_seed),
+            51 => Some(&mut sensors.seed),
+            _ => None,
+        }
+    }
+
+    fn validate(params: &HiFiParams, sensors: &SensorParams) -> Result<(), ModelError> {
+        params.validate().map_err(ModelError::from_display)?;
+        sensors.validate().map_err(ModelError::from_display)
+    }
+
+    fn start(&mut self, t0: f64) -> Result<(), ModelError> {
+        Self::validate(&self.params, &self.sensor_params)?;
+        self.plant =
+            HiFiPlant::new(self.params, t0, &self.inputs).map_err(ModelError::from_display)?;
+        self.sensors = Sensors::new(self.sensor_params, t0, &self.plant.state.body);
+        self.stepped = false;
+        Ok(())
+    }
+
+    /// Before initialisation the states follow the parameters and inputs.
+    fn sync_initial_state(&mut self) -> Result<(), ModelError> {
+        if !self.initialized {
+            self.start(self.time)?;
+        }
+        Ok(())
+    }
+
+    /// What the outputs report: the sensors after a Co-Simulation step, else
+    /// the truth.
+    fn measured(&self) -> &PlantState {
+        if self.stepped {
+            &self.sensors.measured
+        } else {
+            &self.plant.state.body
+        }
+    }
+
+    fn unknown(vr: ValueReference) -> ModelError {
+        ModelError::Computation(format!(
+            "heli_plant_hifi has no variable of that type with value reference {vr}"
+        ))
+    }
+}
+
+impl Model for PlantHiFiModel {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "HeliPlantHiFi",
+        model_identifier: "heli_plant_hifi",
+        description: "Higher-fidelity model-scaled helicopter (X-Cell 60, Gavrilets 2003): \
+                      HeliPlant's rigid body and rotor plus tip-path-plane flapping dynamics, \
+                      thrust lags and limits, fuselage drag with wind and gusts, sensor noise \
+                      and latency, each switchable",
+        author: "HeliFMU",
+        version: env!("CARGO_PKG_VERSION"),
+        variables: VARIABLES,
+        start_time: 0.0,
+        stop_time: 60.0,
+        step_size: 0.001,
+        tolerance: 1e-6,
+    };
+    const NUMBER_OF_STATES: usize = HIFI_STATES;
+
+    fn new() -> Self {
+        let params = HiFiParams::default();
+        let inputs = HiFiInputs::default();
+        let plant = HiFiPlant::new(params, 0.0, &inputs).expect("default parameters are valid");
+        let sensor_params = SensorParams::default();
+        PlantHiFiModel {
+            params,
+            sensor_params,
+            inputs,
+            sensors: Sensors::new(sensor_params, 0.0, &plant.state.body),
+            plant,
+            time: 0.0,
+            initialized: false,
+            stepped: false,
+        }
+    }
+
+    fn get_real(&mut self, vr: ValueReference) -> Result<f64, ModelError> {
+        if let Some(v) = Self::slot(
+            &mut self.params,
+            &mut self.sensor_params,
+            &mut self.inputs,
+            vr,
+        ) {
+            return Ok(*v);
+        }
+        self.sync_initial_state()?;
+        let y = self.measured();
+        let euler = || heli::so3::euler_zyx(&y.r);
+        let (flap, thrust) = self.plant.rotor(&self.plant.state, &self.inputs.plant);
+        Ok(match vr {
+            200..=217 => y.to_vector()[(vr - 200) as usize],
+            218 => euler().0,
+            219 => euler().1,
+            220 => euler().2,
+            221 => self.plant.mass(),
+            222 => flap.x,
+            223 => flap.y,
+            224 => thrust.x,
+            225 => thrust.y,
+            226..=228 => self.plant.gust.value[(vr - 226) as usize],
+            300..=321 => self
+                .plant
+                .derivative(&self.plant.state, &self.inputs)
+                .to_vector()[(vr - 300) as usize],
+            _ => return Err(Self::unknown(vr)),
+        })
+    }
+
+    fn check_real(&self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
+        let (mut params, mut sensors, mut inputs) = (self.params, self.sensor_params, self.inputs);
+        let slot = Self::slot(&mut params, &mut sensors, &mut inputs, vr)
+            .ok_or_else(|| Self::unknown(vr))?;
+        *slot = value;
+        Self::validate(&params, &sensors)
+    }
+
+    fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
+        let slot = Self::slot(
+            &mut self.params,
+            &mut self.sensor_params,
+            &mut self.inputs,
+            vr,
+        )
+        .ok_or_else(|| Self::unknown(vr))?;
+        *slot = value;
+        Ok(())
+    }
+
+    fn get_integer(&mut self, vr: ValueReference) -> Result<i32, ModelError> {
+        let seed = Self::seed(&mut self.params, &mut self.sensor_params, vr)
+            .ok_or_else(|| Self::unknown(vr))?;
+        Ok(*seed as i32)
+    }
+
+    fn check_integer(&self, vr: ValueReference, value: i32) -> Result<(), ModelError> {
+        let (mut params, mut sensors) = (self.params, self.sensor_params);
+        Self::seed(&mut params, &mut sensors, vr).ok_or_else(|| Self::unknown(vr))?;
+        if value < 0 {
+            return Err(ModelError::InvalidValue {
+                name: if vr == 45 { "turb_seed" } else { "noise_seed" },
+                value: value as f64,
+                reason: "a seed must be >= 0",
+            });
+        }
+        Ok(())
+    }
+
+    fn set_integer(&mut self, vr: ValueReference, value: i32) -> Result<(), ModelError> {
+        let seed = Self::seed(&mut self.params, &mut self.sensor_params, vr)
+            .ok_or_else(|| Self::unknown(vr))?;
+        *seed = value as u32;
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self, t0: f64) -> Result<(), ModelError> {
+        self.time = t0;
+        self.start(t0)?;
+        self.initialized = true;
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
+        let mut next = self.plant.clone();
+        next.do_step(t, h, &self.inputs)
+            .map_err(ModelError::from_display)?;
+        self.plant = next;
+        self.sensors.sample(t + h, &self.plant.state.body);
+        self.stepped = true;
+        self.time = t + h;
+        Ok(())
+    }
+
+    fn set_time(&mut self, t: f64) {
+        self.time = t;
+    }
+
+    fn get_continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(self.plant.state.to_vector().as_slice());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ModelError> {
+        self.plant.state = HiFiState::from_vector(&HiFiVector::from_column_slice(x));
+        Ok(())
+    }
+
+    fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<(), ModelError> {
+        let d = self.plant.derivative(&self.plant.state, &self.inputs);
+        dx.copy_from_slice(d.to_vector().as_slice());
+        Ok(())
+    }
+
+    fn update_discrete_states(&mut self) -> Result<Option<f64>, ModelError> {
+        self.plant.handle_events(self.time);
+        Ok(self.plant.next_event())
+    }
+
+    fn continuous_states_changed(&self) -> bool {
+        false
+    }
+
+    fn next_time_event(&self) -> Option<f64> {
+        self.plant.next_event()
+    }
+}
+
+fmi2_layer::export_fmu!(PlantHiFiModel);

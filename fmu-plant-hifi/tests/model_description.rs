@@ -1,0 +1,69 @@
+//! modelDescription/HeliPlantHiFi.xml is what the code generates, the table is
+//! a valid FMI 2.0 interface, its starts are the core's defaults, and it
+//! carries HeliPlant.fmu's whole interface unchanged.
+
+use heli_plant_hifi::PlantHiFiModel;
+
+const HELI_PLANT_XML: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../modelDescription/HeliPlant.xml"
+);
+
+#[test]
+fn golden_model_description_matches_the_code() {
+    fmi2_layer::testing::assert_golden_model_description::<PlantHiFiModel>(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../modelDescription/HeliPlantHiFi.xml"
+    ));
+}
+
+#[test]
+fn variable_table_is_valid() {
+    fmi2_layer::testing::assert_table_valid::<PlantHiFiModel>();
+}
+
+#[test]
+fn table_starts_equal_the_core_defaults() {
+    fmi2_layer::testing::assert_starts_are_model_defaults::<PlantHiFiModel>();
+}
+
+/// The `<ScalarVariable …>…</ScalarVariable>` elements of an XML, with their
+/// index comments stripped.
+fn scalar_variables(xml: &str) -> Vec<&str> {
+    xml.split("<ScalarVariable ")
+        .skip(1)
+        .map(|s| &s[..s.find("</ScalarVariable>").expect("closed element")])
+        .collect()
+}
+
+/// The `<Unknown …/>` lines of one ModelStructure section.
+fn unknowns<'a>(xml: &'a str, section: &str) -> Vec<&'a str> {
+    let open = format!("<{section}>");
+    let close = format!("</{section}>");
+    let body = &xml[xml.find(&open).unwrap()..xml.find(&close).unwrap()];
+    body.lines()
+        .map(str::trim)
+        .filter(|l| l.starts_with("<Unknown"))
+        .collect()
+}
+
+/// The table's first rows are HeliPlant's: every ScalarVariable of
+/// modelDescription/HeliPlant.xml (itself checked against fmu-plant's code by
+/// fmu-plant's golden test) appears verbatim — name, value reference,
+/// description, causality, variability, initial, type, unit, start — at the
+/// same index, and HeliPlant's outputs have the same ModelStructure entries
+/// (same indices, same dependencies: outputs depend on states only).
+#[test]
+fn carries_heli_plants_interface_unchanged() {
+    let plant = std::fs::read_to_string(HELI_PLANT_XML).expect("HeliPlant.xml is checked in");
+    let hifi = fmi2_layer::model_description::<PlantHiFiModel>();
+    let (pv, hv) = (scalar_variables(&plant), scalar_variables(&hifi));
+    assert_eq!(pv.len(), heli_plant_hifi::HELI_PLANT_ROWS);
+    for (i, p) in pv.iter().enumerate() {
+        assert_eq!(*p, hv[i], "variable {} differs", i + 1);
+    }
+    let hifi_outputs = unknowns(&hifi, "Outputs");
+    for o in unknowns(&plant, "Outputs") {
+        assert!(hifi_outputs.contains(&o), "output {o} differs");
+    }
+}
