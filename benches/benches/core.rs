@@ -32,7 +32,9 @@ fn controller(c: &mut Criterion) {
                     let t = 1e-3 * (k + 1) as f64;
                     let out = ctl.evaluate(t, black_box(&meas), &external).unwrap();
                     black_box(&out);
-                    ctl.do_step(t, 1e-3, black_box(&meas), &external).unwrap();
+                    // As the FMU does: the outputs at t hold the first RK4 stage.
+                    ctl.do_step_from(t, 1e-3, black_box(&meas), &external, Some(&out.state_rate))
+                        .unwrap();
                 },
             )
         })

@@ -358,8 +358,13 @@ impl Model for ControllerModel {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
+        // The outputs read at t already hold the first RK4 stage.
+        let rate_at_t = self
+            .outputs
+            .filter(|_| t == self.time)
+            .map(|out| out.state_rate);
         let mut next = self.controller.clone();
-        next.do_step(t, h, &self.meas, &self.external)
+        next.do_step_from(t, h, &self.meas, &self.external, rate_at_t.as_ref())
             .map_err(ModelError::from_display)?;
         self.controller = next;
         self.time = t + h;

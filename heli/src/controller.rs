@@ -46,6 +46,8 @@ pub struct PositionLoop {
     pub v_e: Vector3<f64>,
     /// ϑ_f = α_p l_p tanh(k_p p_e + l_p v_e) + β_p l_p tanh(l_p v_e) + k_p v_e
     pub vartheta_f: Vector3<f64>,
+    /// Tanh(ϑ_f / ε_f), shared by (14) and (15)
+    pub tanh_vartheta_f: Vector3<f64>,
     /// U = (T_m / m) R e3
     pub u: Vector3<f64>,
 }
@@ -65,27 +67,28 @@ pub fn position_loop(
     let mu2 = (gains.l_p * v_e).map(f64::tanh);
     let vartheta_f =
         gains.alpha_p * gains.l_p * mu1 + gains.beta_p * gains.l_p * mu2 + gains.k_p * v_e;
-    let robust = (vartheta_f / gains.eps_f)
-        .map(f64::tanh)
-        .component_mul(sigma_hat);
+    let tanh_vartheta_f = (vartheta_f / gains.eps_f).map(f64::tanh);
+    let robust = tanh_vartheta_f.component_mul(sigma_hat);
     let u = g * Vector3::z() + reference.a - gains.alpha_p * mu1 - gains.beta_p * mu2 - robust;
     PositionLoop {
         p_e,
         v_e,
         vartheta_f,
+        tanh_vartheta_f,
         u,
     }
 }
 
 /// Adaptive law (15) with its projection: σ̂_i is frozen on |σ̂_i| = κ_fi
-/// unless it moves inward.
+/// unless it moves inward; `tanh_vartheta_f` = Tanh(ϑ_f/ε_f) of (14).
 pub fn sigma_hat_rate(
     gains: &Gains,
     vartheta_f: &Vector3<f64>,
+    tanh_vartheta_f: &Vector3<f64>,
     sigma_hat: &Vector3<f64>,
 ) -> Vector3<f64> {
     Vector3::from_fn(|i, _| {
-        let rate = gains.gamma_f * (vartheta_f[i] / gains.eps_f).tanh() * vartheta_f[i];
+        let rate = gains.gamma_f * tanh_vartheta_f[i] * vartheta_f[i];
         let at_bound = sigma_hat[i].abs() >= gains.kappa_f[i];
         if at_bound && rate * sigma_hat[i] > 0.0 {
             0.0
@@ -177,49 +180,85 @@ pub fn command_attitude_rates(
     u_dot: &Vector3<f64>,
     u_ddot: &Vector3<f64>,
 ) -> Result<CommandAttitude, HeliError> {
+    command_attitude_derivatives(u, u_dot, Some(u_ddot))
+}
+
+/// R_c and ω_c only (`omega_c_dot` left zero): all the internal-state
+/// derivatives need.
+pub fn command_attitude_velocity(
+    u: &Vector3<f64>,
+    u_dot: &Vector3<f64>,
+) -> Result<CommandAttitude, HeliError> {
+    command_attitude_derivatives(u, u_dot, None)
+}
+
+/// R_c(b) of (21) is, entry by entry, b_z, ±b_x, ±b_y or b_z + q/s with
+/// s = 1 + b_z and q one of b_y², b_x², b_x b_y.
+fn command_attitude_entries(bz: f64, bx: f64, by: f64, yy: f64, xx: f64, xy: f64) -> Matrix3<f64> {
+    Matrix3::new(bz + yy, -xy, bx, -xy, bz + xx, by, -bx, -by, bz)
+}
+
+fn command_attitude_derivatives(
+    u: &Vector3<f64>,
+    u_dot: &Vector3<f64>,
+    u_ddot: Option<&Vector3<f64>>,
+) -> Result<CommandAttitude, HeliError> {
     let (b, n) = unit_thrust_direction(u)?;
-    // (40): ḃ = (I - b bᵀ) U̇ / ‖U‖, and its derivative.
+    // (40): ḃ = (I - b bᵀ) U̇ / ‖U‖.
     let n_dot = b.dot(u_dot);
     let b_dot = (u_dot - b * n_dot) / n;
-    let n_ddot_part = b_dot.dot(u_dot) + b.dot(u_ddot);
-    let b_ddot = (u_ddot - b_dot * n_dot - b * n_ddot_part) / n - b_dot * (n_dot / n);
-
-    // Quotient q/s with s = 1 + b_z, and its first two derivatives.
     let s = 1.0 + b.z;
-    let (s1, s2) = (b_dot.z, b_ddot.z);
-    let quotient = |q: f64, q1: f64, q2: f64| {
-        (
-            q / s,
-            q1 / s - q * s1 / (s * s),
-            q2 / s - 2.0 * q1 * s1 / (s * s) - q * s2 / (s * s) + 2.0 * q * s1 * s1 / (s * s * s),
-        )
-    };
+    let s1 = b_dot.z;
     let (bx, by) = (b.x, b.y);
     let (dx, dy) = (b_dot.x, b_dot.y);
-    let (ddx, ddy) = (b_ddot.x, b_ddot.y);
-    let yy = quotient(by * by, 2.0 * by * dy, 2.0 * (dy * dy + by * ddy));
-    let xx = quotient(bx * bx, 2.0 * bx * dx, 2.0 * (dx * dx + bx * ddx));
-    let xy = quotient(
-        bx * by,
-        dx * by + bx * dy,
-        ddx * by + 2.0 * dx * dy + bx * ddy,
+    // (q, q̇) of b_y², b_x², b_x b_y; then q/s and its derivative.
+    let q = [by * by, bx * bx, bx * by];
+    let q1 = [2.0 * by * dy, 2.0 * bx * dx, dx * by + bx * dy];
+    let quotient = |i: usize| q[i] / s;
+    let quotient_dot = |i: usize| q1[i] / s - q[i] * s1 / (s * s);
+    let r_c = command_attitude_entries(b.z, bx, by, quotient(0), quotient(1), quotient(2));
+    let r_c_dot = command_attitude_entries(
+        s1,
+        dx,
+        dy,
+        quotient_dot(0),
+        quotient_dot(1),
+        quotient_dot(2),
     );
-
-    let entries = |k: usize, bz: f64, bxv: f64, byv: f64| {
-        let (yy, xx, xy) = match k {
-            0 => (yy.0, xx.0, xy.0),
-            1 => (yy.1, xx.1, xy.1),
-            _ => (yy.2, xx.2, xy.2),
-        };
-        Matrix3::new(bz + yy, -xy, bxv, -xy, bz + xx, byv, -bxv, -byv, bz)
-    };
-    let r_c = entries(0, b.z, bx, by);
-    let r_c_dot = entries(1, b_dot.z, dx, dy);
-    let r_c_ddot = entries(2, b_ddot.z, ddx, ddy);
     let r_c_t = r_c.transpose();
+    let omega_c = vee(&(r_c_t * r_c_dot));
+    let Some(u_ddot) = u_ddot else {
+        return Ok(CommandAttitude {
+            r_c,
+            omega_c,
+            omega_c_dot: Vector3::zeros(),
+        });
+    };
+    // The derivative of (40), and q̈/s terms of the second derivative.
+    let n_ddot_part = b_dot.dot(u_dot) + b.dot(u_ddot);
+    let b_ddot = (u_ddot - b_dot * n_dot - b * n_ddot_part) / n - b_dot * (n_dot / n);
+    let s2 = b_ddot.z;
+    let (ddx, ddy) = (b_ddot.x, b_ddot.y);
+    let q2 = [
+        2.0 * (dy * dy + by * ddy),
+        2.0 * (dx * dx + bx * ddx),
+        ddx * by + 2.0 * dx * dy + bx * ddy,
+    ];
+    let quotient_ddot = |i: usize| {
+        q2[i] / s - 2.0 * q1[i] * s1 / (s * s) - q[i] * s2 / (s * s)
+            + 2.0 * q[i] * s1 * s1 / (s * s * s)
+    };
+    let r_c_ddot = command_attitude_entries(
+        s2,
+        ddx,
+        ddy,
+        quotient_ddot(0),
+        quotient_ddot(1),
+        quotient_ddot(2),
+    );
     Ok(CommandAttitude {
         r_c,
-        omega_c: vee(&(r_c_t * r_c_dot)),
+        omega_c,
         omega_c_dot: vee(&(r_c_t * r_c_ddot)),
     })
 }
@@ -325,6 +364,8 @@ pub struct AttitudeLoopInput<'a> {
     pub cmd: &'a CommandAttitude,
     pub omega_e: &'a Vector3<f64>,
     pub omega_tilde: &'a Vector3<f64>,
+    /// Tanh(ω̃/ε_τ)
+    pub tanh_omega_tilde: &'a Vector3<f64>,
     pub alpha_r_dot: &'a Vector3<f64>,
     pub zeta_hat: &'a Vector3<f64>,
 }
@@ -335,9 +376,7 @@ pub fn attitude_loop(a: &AttitudeLoopInput<'_>) -> Vector3<f64> {
     let r_e_t = a.err.r_e.transpose();
     let e_r = &a.err.e_r;
     let barrier = a.err.omega.transpose() * e_r / (1.0 - e_r.norm_squared());
-    let robust = (a.omega_tilde / a.gains.eps_tau)
-        .map(f64::tanh)
-        .component_mul(a.zeta_hat);
+    let robust = a.tanh_omega_tilde.component_mul(a.zeta_hat);
     -a.gains.k_omega * a.omega_tilde + a.omega.cross(&j(*a.omega))
         - j(a.omega_e.cross(&(r_e_t * a.cmd.omega_c)))
         + j(r_e_t * a.cmd.omega_c_dot)
@@ -346,15 +385,20 @@ pub fn attitude_loop(a: &AttitudeLoopInput<'_>) -> Vector3<f64> {
         - robust
 }
 
-/// Adaptive law (29): ς̂̇_i = γ_τ1 [tanh(ω̃_i/ε_τ) ω̃_i - γ_τ2 ς̂_i].
+/// Tanh(ω̃/ε_τ) of (28) and (29).
+pub fn tanh_omega_tilde(gains: &Gains, omega_tilde: &Vector3<f64>) -> Vector3<f64> {
+    (omega_tilde / gains.eps_tau).map(f64::tanh)
+}
+
+/// Adaptive law (29): ς̂̇_i = γ_τ1 [tanh(ω̃_i/ε_τ) ω̃_i - γ_τ2 ς̂_i], with
+/// `tanh_omega_tilde` = Tanh(ω̃/ε_τ).
 pub fn zeta_hat_rate(
     gains: &Gains,
     omega_tilde: &Vector3<f64>,
+    tanh_omega_tilde: &Vector3<f64>,
     zeta_hat: &Vector3<f64>,
 ) -> Vector3<f64> {
-    let tanh_term = (omega_tilde / gains.eps_tau)
-        .map(f64::tanh)
-        .component_mul(omega_tilde);
+    let tanh_term = tanh_omega_tilde.component_mul(omega_tilde);
     gains.gamma_tau1 * (tanh_term - gains.gamma_tau2 * zeta_hat)
 }
 
@@ -477,6 +521,7 @@ struct Kinematics {
     omega_inv: Matrix3<f64>,
     omega_e: Vector3<f64>,
     omega_tilde: Vector3<f64>,
+    tanh_omega_tilde: Vector3<f64>,
     rate: ControllerState,
 }
 
@@ -546,8 +591,20 @@ impl Controller {
         meas: &Measurement,
         external: &RefPoint,
     ) -> Result<Kinematics, HeliError> {
+        self.kinematics_at(self.reference_at(t, external), x, meas, true)
+    }
+
+    /// Everything up to ω̃ and the state rates; ω̇_c only if `with_omega_c_dot`
+    /// (the outputs need it, the state derivatives do not).
+    #[inline(always)]
+    fn kinematics_at(
+        &self,
+        reference: RefPoint,
+        x: &ControllerState,
+        meas: &Measurement,
+        with_omega_c_dot: bool,
+    ) -> Result<Kinematics, HeliError> {
         let gains = &self.params.gains;
-        let reference = self.reference_at(t, external);
         let pos = position_loop(
             gains,
             self.params.body.g,
@@ -562,15 +619,20 @@ impl Controller {
             (pos.u, Vector3::zeros())
         };
         let x2_dot = command_filter_accel(gains, &x1, &x2, &pos.u);
-        let cmd = command_attitude_rates(&x1, &x2, &x2_dot)?;
+        let cmd = if with_omega_c_dot {
+            command_attitude_rates(&x1, &x2, &x2_dot)?
+        } else {
+            command_attitude_velocity(&x1, &x2)?
+        };
         let err = attitude_error(&cmd.r_c, &meas.r)?;
         let omega_inv = omega_inverse(&err)?;
         let omega_e = angular_velocity_error(&err, &meas.omega, &cmd.omega_c);
         let alpha_r = virtual_control(gains.k_r, &omega_inv, &err.e_r);
         let omega_tilde = omega_e - alpha_r;
+        let tanh_omega_tilde = tanh_omega_tilde(gains, &omega_tilde);
         let rate = ControllerState {
-            sigma_hat: sigma_hat_rate(gains, &pos.vartheta_f, &x.sigma_hat),
-            zeta_hat: zeta_hat_rate(gains, &omega_tilde, &x.zeta_hat),
+            sigma_hat: sigma_hat_rate(gains, &pos.vartheta_f, &pos.tanh_vartheta_f, &x.sigma_hat),
+            zeta_hat: zeta_hat_rate(gains, &omega_tilde, &tanh_omega_tilde, &x.zeta_hat),
             x1: x2,
             x2: x2_dot,
         };
@@ -585,6 +647,7 @@ impl Controller {
             omega_inv,
             omega_e,
             omega_tilde,
+            tanh_omega_tilde,
             rate,
         })
     }
@@ -597,7 +660,9 @@ impl Controller {
         meas: &Measurement,
         external: &RefPoint,
     ) -> Result<ControllerState, HeliError> {
-        Ok(self.kinematics(t, x, meas, external)?.rate)
+        Ok(self
+            .kinematics_at(self.reference_at(t, external), x, meas, false)?
+            .rate)
     }
 
     /// The full law at `t` from the current internal state.
@@ -619,6 +684,7 @@ impl Controller {
             cmd: &k.cmd,
             omega_e: &k.omega_e,
             omega_tilde: &k.omega_tilde,
+            tanh_omega_tilde: &k.tanh_omega_tilde,
             alpha_r_dot: &alpha_r_dot,
             zeta_hat: &x.zeta_hat,
         });
@@ -652,6 +718,20 @@ impl Controller {
         meas: &Measurement,
         external: &RefPoint,
     ) -> Result<(), HeliError> {
+        self.do_step_from(t, h, meas, external, None)
+    }
+
+    /// [`Controller::do_step`] given the state rate at `t` already computed by
+    /// [`Controller::evaluate`] for the outputs at `t` (`ControlOutput::state_rate`):
+    /// the first RK4 stage is not evaluated again.
+    pub fn do_step_from(
+        &mut self,
+        t: f64,
+        h: f64,
+        meas: &Measurement,
+        external: &RefPoint,
+        rate_at_t: Option<&ControllerState>,
+    ) -> Result<(), HeliError> {
         if !self.filter_armed {
             self.state = self.effective_state(t, meas, external);
             self.filter_armed = true;
@@ -661,6 +741,7 @@ impl Controller {
             controller: self,
             meas,
             external,
+            first_rate: rate_at_t.map(ControllerState::to_vector),
         };
         integrator::advance(&mut stepper, t, h, max_step)
     }
@@ -693,6 +774,8 @@ struct ControllerStepper<'a> {
     controller: &'a mut Controller,
     meas: &'a Measurement,
     external: &'a RefPoint,
+    /// the rate at the start of the step, used by the first substep
+    first_rate: Option<ControllerVector>,
 }
 
 impl Stepper for ControllerStepper<'_> {
@@ -701,10 +784,27 @@ impl Stepper for ControllerStepper<'_> {
     fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
         let c = &*self.controller;
         let x = c.state.to_vector();
-        let next = integrator::rk4_step(t, dt, &x, |ts, y| {
+        // RK4 evaluates at t, t + dt/2 (twice) and t + dt: keep the last
+        // reference point rather than computing it twice.
+        let mut last_reference: Option<(f64, RefPoint)> = None;
+        let rate = |ts: f64, y: &ControllerVector| {
+            let reference = match last_reference {
+                Some((tr, r)) if tr == ts => r,
+                _ => {
+                    let r = c.reference_at(ts, self.external);
+                    last_reference = Some((ts, r));
+                    r
+                }
+            };
             let s = ControllerState::from_vector(y);
-            Ok(c.state_rate(ts, &s, self.meas, self.external)?.to_vector())
-        })?;
+            Ok(c.kinematics_at(reference, &s, self.meas, false)?
+                .rate
+                .to_vector())
+        };
+        let next = match self.first_rate.take() {
+            Some(k1) => integrator::rk4_step_from(t, dt, &x, &k1, rate)?,
+            None => integrator::rk4_step(t, dt, &x, rate)?,
+        };
         if !next.iter().all(|v| v.is_finite()) {
             return Err(HeliError::NonFinite {
                 what: "controller state",
@@ -972,7 +1072,8 @@ mod tests {
         let gains = Gains::default();
         let theta = Vector3::new(1.0, -1.0, 0.5);
         let at_bound = Vector3::new(2.0, -2.0, 1.0);
-        let rate = sigma_hat_rate(&gains, &theta, &at_bound);
+        let tanh_theta = (theta / gains.eps_f).map(f64::tanh);
+        let rate = sigma_hat_rate(&gains, &theta, &tanh_theta, &at_bound);
         assert_eq!(rate.x, 0.0);
         // tanh(x) x >= 0: the law only grows σ̂; at -κ it may move inward.
         assert!(rate.y > 0.0);

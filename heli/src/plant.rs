@@ -95,24 +95,56 @@ pub fn rotor_force_torque(rotor: &Rotor, u: &PlantInputs) -> (Vector3<f64>, Vect
     (f, tau)
 }
 
-/// Right-hand side of (3)–(6) with mass `mass`:
+/// The forces and torques that stay constant while the inputs are held:
+/// rotor f, τ (body frame) and the external force (earth) and torque (body).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Loads {
+    pub f: Vector3<f64>,
+    pub tau: Vector3<f64>,
+    pub f_ext: Vector3<f64>,
+    pub tau_ext: Vector3<f64>,
+}
+
+impl Loads {
+    pub fn new(rotor: &Rotor, u: &PlantInputs) -> Loads {
+        let (f, tau) = rotor_force_torque(rotor, u);
+        Loads {
+            f,
+            tau,
+            f_ext: u.f_ext,
+            tau_ext: u.tau_ext,
+        }
+    }
+}
+
+/// Rigid-body right-hand side (3)–(6) under held loads:
 /// ṗ = v, v̇ = -g e3 + (R f + F_ext)/m, Ṙ = R ω^×, J ω̇ = -ω^× J ω + τ + τ_ext.
+pub fn rigid_body_derivative(
+    g: f64,
+    j: &Vector3<f64>,
+    mass: f64,
+    x: &PlantState,
+    loads: &Loads,
+) -> PlantState {
+    let j_omega = j.component_mul(&x.omega);
+    let omega_dot = (-x.omega.cross(&j_omega) + loads.tau + loads.tau_ext).component_div(j);
+    PlantState {
+        p: x.v,
+        v: -g * Vector3::z() + (x.r * loads.f + loads.f_ext) / mass,
+        r: x.r * hat(&x.omega),
+        omega: omega_dot,
+    }
+}
+
+/// Right-hand side of (3)–(6) with mass `mass` and the rotor terms of §2.2.
 pub fn plant_derivative(
     params: &PlantParams,
     mass: f64,
     x: &PlantState,
     u: &PlantInputs,
 ) -> PlantState {
-    let (f, tau) = rotor_force_torque(&params.rotor, u);
-    let j = &params.body.j;
-    let j_omega = j.component_mul(&x.omega);
-    let omega_dot = (-x.omega.cross(&j_omega) + tau + u.tau_ext).component_div(j);
-    PlantState {
-        p: x.v,
-        v: -params.body.g * Vector3::z() + (x.r * f + u.f_ext) / mass,
-        r: x.r * hat(&x.omega),
-        omega: omega_dot,
-    }
+    let loads = Loads::new(&params.rotor, u);
+    rigid_body_derivative(params.body.g, &params.body.j, mass, x, &loads)
 }
 
 /// The plant with its discrete state (whether the mass has dropped).
@@ -161,9 +193,11 @@ impl Plant {
     /// re-orthonormalised after each, inputs held.
     pub fn do_step(&mut self, t: f64, h: f64, inputs: &PlantInputs) -> Result<(), HeliError> {
         let max_step = self.params.solver_step;
+        // Inputs are held over the step: the rotor terms are computed once.
+        let loads = Loads::new(&self.params.rotor, inputs);
         let mut stepper = PlantStepper {
             plant: self,
-            inputs,
+            loads: &loads,
         };
         integrator::advance(&mut stepper, t, h, max_step)?;
         if !self.state.to_vector().iter().all(|v| v.is_finite()) {
@@ -196,7 +230,7 @@ impl Plant {
 
 struct PlantStepper<'a> {
     plant: &'a mut Plant,
-    inputs: &'a PlantInputs,
+    loads: &'a Loads,
 }
 
 impl Stepper for PlantStepper<'_> {
@@ -204,10 +238,11 @@ impl Stepper for PlantStepper<'_> {
 
     fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
         let plant = &*self.plant;
+        let (g, j, mass) = (plant.params.body.g, plant.params.body.j, plant.mass());
         let x = plant.state.to_vector();
         let next = integrator::rk4_step(t, dt, &x, |_, y| {
             let s = PlantState::from_vector(y);
-            Ok::<_, HeliError>(plant.derivative(&s, self.inputs).to_vector())
+            Ok::<_, HeliError>(rigid_body_derivative(g, &j, mass, &s, self.loads).to_vector())
         })?;
         let mut s = PlantState::from_vector(&next);
         s.r = so3::reorthonormalize(&s.r);

@@ -97,7 +97,7 @@ pub fn run(
         }
         let h = t0 + (k + 1) as f64 * config.step - t;
         let inputs = plant_inputs(&out);
-        controller.do_step(t, h, &meas, &external)?;
+        controller.do_step_from(t, h, &meas, &external, Some(&out.state_rate))?;
         plant.do_step(t, h, &inputs)?;
     }
     Ok(())
