@@ -9,6 +9,8 @@ use std::ffi::{c_void, CString};
 use std::path::Path;
 
 use crate::library::Library;
+
+pub mod raw;
 use crate::sys;
 
 type InstantiateFn = unsafe extern "C" fn(

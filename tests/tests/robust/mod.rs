@@ -1,0 +1,172 @@
+//! Shared helpers of the robustness tests: the two real FMU binaries through
+//! their C ABI (`fmi2_layer::master::raw`), a state oracle that asks the
+//! instance only side-effect-free questions, and ways into every state.
+
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+pub type Ty = fmi2_layer::sys::fmi2Type;
+pub use fmi2_layer::master::raw::{Status, RawFmu, RawInstance, RawState, CS, DISCARD, ERROR, ME, OK};
+
+/// `target/release/lib<id>.so` (built by `cargo run --release -p build-fmu`).
+pub fn so_path(id: &str) -> PathBuf {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("workspace root")
+        .to_path_buf();
+    let p = root.join("target/release").join(format!("lib{id}.so"));
+    assert!(
+        p.is_file(),
+        "{} not found: run `cargo run --release -p build-fmu` first",
+        p.display()
+    );
+    p
+}
+
+pub fn load(id: &str) -> RawFmu {
+    RawFmu::load(&so_path(id)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+pub fn controller() -> RawFmu {
+    load("heli_controller")
+}
+
+pub fn plant() -> RawFmu {
+    load("heli_plant")
+}
+
+/// Both FMUs, by model identifier.
+pub fn both() -> [(&'static str, RawFmu); 2] {
+    [("heli_controller", controller()), ("heli_plant", plant())]
+}
+
+/// The states of the FMI 2.0 state machines a synchronous FMU can be in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum St {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    EventMode,
+    ContinuousTimeMode,
+    Terminated,
+    Error,
+}
+
+pub const CS_STATES: [St; 5] = [
+    St::Instantiated,
+    St::InitializationMode,
+    St::StepComplete,
+    St::Terminated,
+    St::Error,
+];
+pub const ME_STATES: [St; 6] = [
+    St::Instantiated,
+    St::InitializationMode,
+    St::EventMode,
+    St::ContinuousTimeMode,
+    St::Terminated,
+    St::Error,
+];
+
+/// The state of `inst`, found with calls that either fail (and a forbidden
+/// call changes nothing, which the table test checks call by call) or
+/// succeed without an effect (get; set an input to the value it has;
+/// fmi2CompletedIntegratorStep; fmi2GetRealStatus). For Model Exchange the
+/// FMI 2.0 tables allow exactly the same calls in Terminated and Error, so
+/// both are reported as `Terminated` there. The probes' log messages are
+/// cleared.
+pub fn probe(inst: &RawInstance<'_>) -> St {
+    let input = inst.fmu().vrs("input")[0];
+    let before = inst.log.len();
+    let Ok(u) = inst.real(input) else {
+        inst.log.clear();
+        return St::Instantiated;
+    };
+    let settable = inst.set_real(&[input], &[u]) == OK;
+    let s = if inst.fmu_type == CS {
+        match (inst.last_successful_time().is_some(), settable) {
+            (true, true) => St::StepComplete,
+            (true, false) => St::Terminated,
+            (false, true) => St::InitializationMode,
+            (false, false) => St::Error,
+        }
+    } else {
+        let nx = inst.fmu().n_states;
+        let nominals = inst.get_nominals_of_continuous_states(Some(&mut vec![0.0; nx]), nx) == OK;
+        if inst.completed_integrator_step(Some(&mut 0), Some(&mut 0)) == OK {
+            St::ContinuousTimeMode
+        } else if !nominals {
+            St::InitializationMode
+        } else if settable {
+            St::EventMode
+        } else {
+            St::Terminated
+        }
+    };
+    let _ = before;
+    inst.log.clear();
+    s
+}
+
+/// What the probe can tell apart: ME Terminated and Error look the same.
+pub fn observable(ty: Ty, s: St) -> St {
+    if ty == ME && s == St::Error {
+        St::Terminated
+    } else {
+        s
+    }
+}
+
+/// Make the next fmi2DoStep of a just-instantiated instance fail: the
+/// controller with reference = 0 and a_ref_z = -30 (U falls into the set L
+/// of Lemma 3), the plant with a thrust so large the state overflows.
+pub fn arm_failure(inst: &RawInstance<'_>, id: &str) {
+    let f = inst.fmu();
+    if id == "heli_controller" {
+        assert_eq!(inst.set_integer(&[f.vr("reference")], &[0]), OK);
+        assert_eq!(inst.set_real(&[f.vr("a_ref_z")], &[-30.0]), OK);
+    } else {
+        assert_eq!(inst.set_real(&[f.vr("T_m")], &[1e300]), OK, "{:?}", inst.log.all());
+    }
+}
+
+/// A fresh instance of `ty` brought into `state`.
+pub fn in_state<'a>(fmu: &'a RawFmu, id: &str, ty: Ty, state: St) -> RawInstance<'a> {
+    let inst = fmu.instantiate("robust", ty);
+    let ok = |s, what: &str| assert_eq!(s, OK, "{id}: {what}: {:?}", inst.log.all());
+    match state {
+        St::Instantiated => {}
+        St::InitializationMode => {
+            ok(inst.setup_experiment(None, 0.0, None), "setup");
+            ok(inst.enter_initialization_mode(), "enter init");
+        }
+        St::Error if ty == ME => {
+            // ME has no failing step: restore a state saved in Error by a
+            // Co-Simulation instance (a legal FMU state of this model).
+            let cs = in_state(fmu, id, CS, St::Error);
+            let bytes = cs.serialized_state().expect("serialize in Error");
+            let mut s = RawState::null();
+            ok(inst.de_serialize_fmu_state(Some(&bytes), bytes.len(), Some(&mut s)), "deserialize");
+            ok(inst.set_fmu_state(Some(&s)), "set state");
+            ok(inst.free_fmu_state(Some(&mut s)), "free state");
+        }
+        _ => {
+            if state == St::Error {
+                arm_failure(&inst, id);
+            }
+            ok(inst.setup_experiment(None, 0.0, None), "setup");
+            ok(inst.enter_initialization_mode(), "enter init");
+            ok(inst.exit_initialization_mode(), "exit init");
+            match state {
+                St::ContinuousTimeMode => ok(inst.enter_continuous_time_mode(), "enter ct"),
+                St::Terminated => ok(inst.terminate(), "terminate"),
+                St::Error => assert_eq!(inst.do_step(0.0, 1e-3), ERROR, "{id}: failing step"),
+                _ => {}
+            }
+        }
+    }
+    inst.log.clear();
+    assert_eq!(probe(&inst), observable(ty, state), "{id}: probe of {state:?}");
+    inst
+}
