@@ -214,6 +214,8 @@ fn slot<'a>(
 }
 
 const REFERENCE_VR: ValueReference = 50;
+/// Value references from here on are inputs, outputs, locals and derivatives.
+const FIRST_INPUT_VR: ValueReference = 100;
 
 impl ControllerModel {
     fn unknown(vr: ValueReference) -> ModelError {
@@ -313,6 +315,11 @@ impl Model for ControllerModel {
     }
 
     fn check_real(&self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
+        // Inputs take any finite value (the layer has rejected NaN and inf);
+        // only parameters have ranges, checked on a copy.
+        if vr >= FIRST_INPUT_VR {
+            return Ok(());
+        }
         let (mut params, mut meas, mut external) = (self.params, self.meas, self.external);
         *slot(&mut params, &mut meas, &mut external, vr).ok_or_else(|| Self::unknown(vr))? = value;
         params.validate().map_err(ModelError::from_display)
@@ -363,10 +370,10 @@ impl Model for ControllerModel {
             .outputs
             .filter(|_| t == self.time)
             .map(|out| out.state_rate);
-        let mut next = self.controller.clone();
-        next.do_step_from(t, h, &self.meas, &self.external, rate_at_t.as_ref())
+        // A failed step leaves the controller as it was (the core's contract).
+        self.controller
+            .do_step_from(t, h, &self.meas, &self.external, rate_at_t.as_ref())
             .map_err(ModelError::from_display)?;
-        self.controller = next;
         self.time = t + h;
         self.outputs = None;
         Ok(())

@@ -112,6 +112,9 @@ pub const VARIABLES: &[Variable] = &[
     Variable::derivative(317, "der(omega_z)", 217, Some("rad/s2"), "derivative of omega_z", &DW_DEPS),
 ];
 
+/// Value references from here on are inputs, outputs and derivatives.
+const FIRST_INPUT_VR: ValueReference = 100;
+
 /// The plant instance data: parameters, held inputs, the core plant.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PlantModel {
@@ -224,6 +227,11 @@ impl Model for PlantModel {
     }
 
     fn check_real(&self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
+        // Inputs take any finite value (the layer has rejected NaN and inf);
+        // only parameters have ranges, checked on a copy.
+        if vr >= FIRST_INPUT_VR {
+            return Ok(());
+        }
         let (mut params, mut inputs) = (self.params, self.inputs);
         let slot = Self::slot(&mut params, &mut inputs, vr).ok_or_else(|| Self::unknown(vr))?;
         *slot = value;
@@ -245,10 +253,10 @@ impl Model for PlantModel {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
-        let mut next = self.plant.clone();
-        next.do_step(t, h, &self.inputs)
+        // A failed step leaves the plant as it was (the core's contract).
+        self.plant
+            .do_step(t, h, &self.inputs)
             .map_err(ModelError::from_display)?;
-        self.plant = next;
         self.time = t + h;
         Ok(())
     }

@@ -732,6 +732,7 @@ impl Controller {
         external: &RefPoint,
         rate_at_t: Option<&ControllerState>,
     ) -> Result<(), HeliError> {
+        let before = (self.state, self.figure_eight, self.filter_armed);
         if !self.filter_armed {
             self.state = self.effective_state(t, meas, external);
             self.filter_armed = true;
@@ -743,7 +744,12 @@ impl Controller {
             external,
             first_rate: rate_at_t.map(ControllerState::to_vector),
         };
-        integrator::advance(&mut stepper, t, h, max_step)
+        let result = integrator::advance(&mut stepper, t, h, max_step);
+        if result.is_err() {
+            // A failed step changes nothing.
+            (self.state, self.figure_eight, self.filter_armed) = before;
+        }
+        result
     }
 
     pub fn next_event(&self) -> Option<f64> {
@@ -1062,6 +1068,11 @@ mod tests {
             matches!(err, HeliError::CommandAttitudeUndefined { .. }),
             "{err}"
         );
+        // A failed step changes nothing.
+        let mut stepped = c.clone();
+        let meas = Measurement::default();
+        assert!(stepped.do_step(0.0, 1e-3, &meas, &external).is_err());
+        assert_eq!(stepped, c);
         let mut bad = ControllerParams::default();
         bad.body.m = -1.0;
         assert!(Controller::new(bad, 0.0).is_err());

@@ -191,7 +191,17 @@ impl Plant {
 
     /// Co-Simulation step: RK4 substeps of at most `solver_step`, R
     /// re-orthonormalised after each, inputs held.
+    /// On error the plant is left as it was before the call.
     pub fn do_step(&mut self, t: f64, h: f64, inputs: &PlantInputs) -> Result<(), HeliError> {
+        let before = (self.state, self.mass_dropped);
+        let result = self.advance(t, h, inputs);
+        if result.is_err() {
+            (self.state, self.mass_dropped) = before;
+        }
+        result
+    }
+
+    fn advance(&mut self, t: f64, h: f64, inputs: &PlantInputs) -> Result<(), HeliError> {
         let max_step = self.params.solver_step;
         // Inputs are held over the step: the rotor terms are computed once.
         let loads = Loads::new(&self.params.rotor, inputs);
