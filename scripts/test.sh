@@ -12,3 +12,6 @@ cargo build --release -p heli
 cargo test --workspace
 .venv/bin/python -m pytest -q runner/tests
 .venv/bin/python -m pytest -q tests/python
+# Benchmarks in quick mode so they never rot (figures, no timing assertions).
+BENCH_QUICK=1 cargo bench -p heli-benches
+.venv/bin/python benches/fmpy_closed_loop.py --runs 1 --stop-time 5
