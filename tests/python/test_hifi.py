@@ -8,7 +8,9 @@ Measured (dist/ at the time of writing, 60 s at 1 ms, no mass drop unless said):
   off): peak ||e_R|| after 1 s 0.148 (HeliPlant 0.0057), max ||p_e|| 15-30 s
   1.23 m (HeliPlant 0.83 m). docs/hifi.md has the table, the figure and the limits.
 - HeliClosedLoopHiFi.ssp in libcosim (Jacobi, one-step delay) vs the runner,
-  5 s: max |dp| about 1e-3 m.
+  5 s: max |dp| = 3.5e-3 m (p_x). Tolerance 0.05 m.
+- Model Exchange (RK45, rtol = atol = 1e-8, gusts on: 500 time events) vs CS,
+  5 s: max |dp| = 1.3e-3 m. Tolerance 0.02 m.
 """
 
 from __future__ import annotations
