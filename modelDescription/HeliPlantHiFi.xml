@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HeliPlantHiFi" guid="{e23ad0c5-eb07-b6b8-e6ec-9b82bab69d41}" description="Higher-fidelity model-scaled helicopter (X-Cell 60, Gavrilets 2003): HeliPlant&apos;s rigid body and rotor plus tip-path-plane flapping dynamics, thrust lags and limits, fuselage drag with wind and gusts, sensor noise and latency, each switchable" author="HeliFMU" version="0.1.0" generationTool="HeliFMU fmi2-layer" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="HeliPlantHiFi" guid="{61b46b55-f781-4118-e3ba-af803b5342f9}" description="Higher-fidelity model-scaled helicopter (X-Cell 60, Gavrilets 2003): HeliPlant&apos;s rigid body and rotor plus tip-path-plane flapping dynamics, thrust lags and limits, fuselage drag with wind and gusts, sensor noise and latency, each switchable" author="HeliFMU" version="0.1.0" generationTool="HeliFMU fmi2-layer" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="heli_plant_hifi" canGetAndSetFMUstate="true" canSerializeFMUstate="true" completedIntegratorStepNotNeeded="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="heli_plant_hifi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -11,6 +11,9 @@
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="N/s">
+      <BaseUnit kg="1" m="1" s="-3"/>
     </Unit>
     <Unit name="m2">
       <BaseUnit m="2"/>
@@ -515,12 +518,12 @@
       <Real unit="rad/s" derivative="110"/>
     </ScalarVariable>
     <!-- 115 -->
-    <ScalarVariable name="der(T_m_rotor)" valueReference="320" description="derivative of T_m_rotor [N/s]" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="111"/>
+    <ScalarVariable name="der(T_m_rotor)" valueReference="320" description="derivative of T_m_rotor" causality="local" variability="continuous" initial="calculated">
+      <Real unit="N/s" derivative="111"/>
     </ScalarVariable>
     <!-- 116 -->
-    <ScalarVariable name="der(T_t_rotor)" valueReference="321" description="derivative of T_t_rotor [N/s]" causality="local" variability="continuous" initial="calculated">
-      <Real derivative="112"/>
+    <ScalarVariable name="der(T_t_rotor)" valueReference="321" description="derivative of T_t_rotor" causality="local" variability="continuous" initial="calculated">
+      <Real unit="N/s" derivative="112"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

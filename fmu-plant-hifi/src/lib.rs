@@ -163,8 +163,8 @@ const EXTRA: [Variable; 36] = [
     Variable::local(225, "T_t_rotor", N, "tail-rotor thrust acting (state; the limited T_t when its lag is off)"),
     Variable::derivative(318, "der(a_flap)", 222, Some("rad/s"), "derivative of a_flap", &[222, 102]),
     Variable::derivative(319, "der(b_flap)", 223, Some("rad/s"), "derivative of b_flap", &[223, 103]),
-    Variable::derivative(320, "der(T_m_rotor)", 224, NONE, "derivative of T_m_rotor [N/s]", &[224, 100]),
-    Variable::derivative(321, "der(T_t_rotor)", 225, NONE, "derivative of T_t_rotor [N/s]", &[225, 101]),
+    Variable::derivative(320, "der(T_m_rotor)", 224, Some("N/s"), "derivative of T_m_rotor", &[224, 100]),
+    Variable::derivative(321, "der(T_t_rotor)", 225, Some("N/s"), "derivative of T_t_rotor", &[225, 101]),
 ];
 
 /// `a` then `b`, evaluated at compile time.
