@@ -119,3 +119,23 @@ impl Variable {
         }
     }
 }
+
+/// The rows `a` then `b`, at compile time: a model's table from shared rows
+/// and its own (`const TABLE: [Variable; C] = concat_rows(A_ROWS, B_ROWS);`).
+pub const fn concat_rows<const A: usize, const B: usize, const C: usize>(
+    a: [Variable; A],
+    b: [Variable; B],
+) -> [Variable; C] {
+    assert!(A + B == C, "concat_rows: C must be A + B");
+    let mut out = [Variable::EMPTY; C];
+    let mut i = 0;
+    while i < A {
+        out[i] = a[i];
+        i += 1;
+    }
+    while i < C {
+        out[i] = b[i - A];
+        i += 1;
+    }
+    out
+}

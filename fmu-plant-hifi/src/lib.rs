@@ -3,17 +3,20 @@
 //! (tip-path-plane flapping, thrust lags and limits, fuselage drag with wind
 //! and gusts, sensor noise and latency), each switched by a parameter.
 //!
-//! The first 80 rows of the table are HeliPlant's, in the same order with the
-//! same value references, so every input and output of HeliPlant.fmu exists
-//! here under the same name, unit, causality and start
-//! (`tests/model_description.rs` checks this against
-//! `modelDescription/HeliPlant.xml`); the extra rows follow.
+//! The parameters, inputs and outputs of HeliPlant.fmu come from
+//! `heli-plant-interface`, the rows and field mapping both plants share, so
+//! every input and output of HeliPlant.fmu exists here under the same name,
+//! value reference, unit, causality and start (`tests/model_description.rs`
+//! also checks the XML against `modelDescription/HeliPlant.xml`); the
+//! derivatives and the hi-fi rows follow.
 
 use fmi2_layer::model::{Model, ModelError, ModelInfo, ValueReference, Variable};
+use fmi2_layer::rows::concat_rows;
 use heli::hifi::{
     HiFiInputs, HiFiParams, HiFiPlant, HiFiState, HiFiVector, SensorParams, Sensors, HIFI_STATES,
 };
 use heli::plant::PlantState;
+use heli_plant_interface::ROWS;
 use serde::{Deserialize, Serialize};
 
 const M: Option<&str> = Some("m");
@@ -21,13 +24,11 @@ const MPS: Option<&str> = Some("m/s");
 const RAD: Option<&str> = Some("rad");
 const RPS: Option<&str> = Some("rad/s");
 const N: Option<&str> = Some("N");
-const NM: Option<&str> = Some("N.m");
 const S: Option<&str> = Some("s");
 const NONE: Option<&str> = None;
 
 // Value references of the states (outputs) and inputs the structure names.
 const V: [ValueReference; 3] = [203, 204, 205];
-const R: [ValueReference; 9] = [206, 207, 208, 209, 210, 211, 212, 213, 214];
 /// der(v) depends on v (drag), R, the rotor inputs (when their lags are off),
 /// F_ext, the wind and the rotor states.
 const DV_DEPS: [ValueReference; 26] = [
@@ -41,71 +42,9 @@ const DW_DEPS: [ValueReference; 14] = [
     215, 216, 217, 100, 101, 102, 103, 107, 108, 109, 222, 223, 224, 225,
 ];
 
-/// HeliPlant.fmu's 80 rows (der(v), der(ω) with the dependencies above).
+/// der(x) of HeliPlant's 18 states (der(v), der(ω) with the dependencies above).
 #[rustfmt::skip]
-const COMMON: [Variable; 80] = [
-    Variable::parameter(0, "m", 8.2, Some("kg"), "mass m"),
-    Variable::parameter(1, "J_x", 0.18, Some("kg.m2"), "roll moment of inertia J_x"),
-    Variable::parameter(2, "J_y", 0.34, Some("kg.m2"), "pitch moment of inertia J_y"),
-    Variable::parameter(3, "J_z", 0.28, Some("kg.m2"), "yaw moment of inertia J_z"),
-    Variable::parameter(4, "g", 9.81, Some("m/s2"), "gravitational acceleration g"),
-    Variable::parameter(5, "h_m", 0.235, M, "main-rotor hub above the c.g. h_m"),
-    Variable::parameter(6, "l_m", 0.0, M, "main-rotor hub ahead of the c.g. l_m"),
-    Variable::parameter(7, "h_t", 0.08, M, "tail rotor above the c.g. h_t"),
-    Variable::parameter(8, "l_t", 0.91, M, "tail rotor behind the c.g. l_t"),
-    Variable::parameter(9, "L_b", 54.0, Some("N.m/rad"), "hub torsional stiffness, roll, L_b"),
-    Variable::parameter(10, "M_a", 54.0, Some("N.m/rad"), "hub torsional stiffness, pitch, M_a"),
-    Variable::parameter(11, "C_m", 0.002785, NONE, "main-rotor torque coefficient C_m of (7) [N^-0.5 m]"),
-    Variable::parameter(12, "D_m", 4.289, NM, "main-rotor profile torque D_m of (7)"),
-    Variable::parameter(13, "C_t", 0.003563, NONE, "tail-rotor torque coefficient C_t of (7) [N^-0.5 m]"),
-    Variable::parameter(14, "D_t", 0.03687, NM, "tail-rotor profile torque D_t of (7)"),
-    Variable::parameter(15, "p0_x", 5.0, M, "initial position x, earth frame"),
-    Variable::parameter(16, "p0_y", 5.0, M, "initial position y, earth frame"),
-    Variable::parameter(17, "p0_z", 0.0, M, "initial position z (up), earth frame"),
-    Variable::parameter(18, "v0_x", 0.0, MPS, "initial velocity x, earth frame"),
-    Variable::parameter(19, "v0_y", 0.0, MPS, "initial velocity y, earth frame"),
-    Variable::parameter(20, "v0_z", 0.0, MPS, "initial velocity z, earth frame"),
-    Variable::parameter(21, "omega0_x", 0.0, RPS, "initial body rate x"),
-    Variable::parameter(22, "omega0_y", 0.0, RPS, "initial body rate y"),
-    Variable::parameter(23, "omega0_z", 0.0, RPS, "initial body rate z"),
-    Variable::parameter(24, "phi0", 0.0, RAD, "initial roll (ZYX Euler)"),
-    Variable::parameter(25, "theta0", 0.0, RAD, "initial pitch (ZYX Euler)"),
-    Variable::parameter(26, "psi0", 0.0, RAD, "initial yaw (ZYX Euler)"),
-    Variable::parameter(27, "mass_drop_time", 30.0, Some("s"), "time of the mass drop"),
-    Variable::parameter(28, "mass_drop_fraction", 0.4, NONE, "fraction of m lost at mass_drop_time (0 disables) [1]"),
-    Variable::parameter(29, "solver_step", 0.001, Some("s"), "largest RK4 substep inside doStep"),
-    Variable::input(100, "T_m", 80.442, N, "main-rotor thrust T_m"),
-    Variable::input(101, "T_t", 6.921, N, "tail-rotor thrust T_t"),
-    Variable::input(102, "a_s", 0.0, RAD, "longitudinal flapping angle a_s"),
-    Variable::input(103, "b_s", 0.0, RAD, "lateral flapping angle b_s"),
-    Variable::input(104, "F_ext_x", 0.0, N, "external force x, earth frame"),
-    Variable::input(105, "F_ext_y", 0.0, N, "external force y, earth frame"),
-    Variable::input(106, "F_ext_z", 0.0, N, "external force z, earth frame"),
-    Variable::input(107, "tau_ext_x", 0.0, NM, "external torque x, body frame"),
-    Variable::input(108, "tau_ext_y", 0.0, NM, "external torque y, body frame"),
-    Variable::input(109, "tau_ext_z", 0.0, NM, "external torque z, body frame"),
-    Variable::output(200, "p_x", M, "position x, earth frame", &[200]),
-    Variable::output(201, "p_y", M, "position y, earth frame", &[201]),
-    Variable::output(202, "p_z", M, "position z (up), earth frame", &[202]),
-    Variable::output(203, "v_x", MPS, "velocity x, earth frame", &[203]),
-    Variable::output(204, "v_y", MPS, "velocity y, earth frame", &[204]),
-    Variable::output(205, "v_z", MPS, "velocity z, earth frame", &[205]),
-    Variable::output(206, "R_11", NONE, "rotation body to earth, row 1 column 1", &[206]),
-    Variable::output(207, "R_12", NONE, "rotation body to earth, row 1 column 2", &[207]),
-    Variable::output(208, "R_13", NONE, "rotation body to earth, row 1 column 3", &[208]),
-    Variable::output(209, "R_21", NONE, "rotation body to earth, row 2 column 1", &[209]),
-    Variable::output(210, "R_22", NONE, "rotation body to earth, row 2 column 2", &[210]),
-    Variable::output(211, "R_23", NONE, "rotation body to earth, row 2 column 3", &[211]),
-    Variable::output(212, "R_31", NONE, "rotation body to earth, row 3 column 1", &[212]),
-    Variable::output(213, "R_32", NONE, "rotation body to earth, row 3 column 2", &[213]),
-    Variable::output(214, "R_33", NONE, "rotation body to earth, row 3 column 3", &[214]),
-    Variable::output(215, "omega_x", RPS, "body angular velocity x", &[215]),
-    Variable::output(216, "omega_y", RPS, "body angular velocity y", &[216]),
-    Variable::output(217, "omega_z", RPS, "body angular velocity z", &[217]),
-    Variable::output(218, "phi", RAD, "roll angle (ZYX Euler), for plots", &R),
-    Variable::output(219, "theta", RAD, "pitch angle (ZYX Euler), for plots", &R),
-    Variable::output(220, "psi", RAD, "yaw angle (ZYX Euler), for plots", &R),
-    Variable::output(221, "mass", Some("kg"), "current mass (after the mass drop m (1 - mass_drop_fraction))", &[]),
+const DERIVATIVES: [Variable; 18] = [
     Variable::derivative(300, "der(p_x)", 200, MPS, "derivative of p_x", &[V[0]]),
     Variable::derivative(301, "der(p_y)", 201, MPS, "derivative of p_y", &[V[1]]),
     Variable::derivative(302, "der(p_z)", 202, MPS, "derivative of p_z", &[V[2]]),
@@ -125,6 +64,9 @@ const COMMON: [Variable; 80] = [
     Variable::derivative(316, "der(omega_y)", 216, Some("rad/s2"), "derivative of omega_y", &DW_DEPS),
     Variable::derivative(317, "der(omega_z)", 217, Some("rad/s2"), "derivative of omega_z", &DW_DEPS),
 ];
+
+/// HeliPlant.fmu's 80 rows: the plant interface, then the derivatives.
+const COMMON: [Variable; 80] = concat_rows(ROWS, DERIVATIVES);
 
 /// The hi-fi plant's own rows: effect parameters, wind inputs, gusts, rotor states.
 #[rustfmt::skip]
@@ -167,26 +109,7 @@ const EXTRA: [Variable; 36] = [
     Variable::derivative(321, "der(T_t_rotor)", 225, Some("N/s"), "derivative of T_t_rotor", &[225, 101]),
 ];
 
-/// `a` then `b`, evaluated at compile time.
-const fn concat<const A: usize, const B: usize, const C: usize>(
-    a: [Variable; A],
-    b: [Variable; B],
-) -> [Variable; C] {
-    assert!(A + B == C, "concat: C must be A + B");
-    let mut out = [Variable::EMPTY; C];
-    let mut i = 0;
-    while i < A {
-        out[i] = a[i];
-        i += 1;
-    }
-    while i < C {
-        out[i] = b[i - A];
-        i += 1;
-    }
-    out
-}
-
-const ALL: [Variable; 116] = concat(COMMON, EXTRA);
+const ALL: [Variable; 116] = concat_rows(COMMON, EXTRA);
 /// The table: HeliPlant's rows, then the hi-fi rows.
 pub const VARIABLES: &[Variable] = &ALL;
 /// How many leading rows are HeliPlant's.
@@ -217,31 +140,10 @@ impl PlantHiFiModel {
         inputs: &'a mut HiFiInputs,
         vr: ValueReference,
     ) -> Option<&'a mut f64> {
-        let pp = &mut params.plant;
-        let b = &mut pp.body;
-        let r = &mut pp.rotor;
-        let u = &mut inputs.plant;
+        if let Some(v) = heli_plant_interface::slot(&mut params.plant, &mut inputs.plant, vr) {
+            return Some(v);
+        }
         Some(match vr {
-            0 => &mut b.m,
-            1..=3 => &mut b.j[(vr - 1) as usize],
-            4 => &mut b.g,
-            5 => &mut r.h_m,
-            6 => &mut r.l_m,
-            7 => &mut r.h_t,
-            8 => &mut r.l_t,
-            9 => &mut r.l_b,
-            10 => &mut r.m_a,
-            11 => &mut r.c_m,
-            12 => &mut r.d_m,
-            13 => &mut r.c_t,
-            14 => &mut r.d_t,
-            15..=17 => &mut pp.p0[(vr - 15) as usize],
-            18..=20 => &mut pp.v0[(vr - 18) as usize],
-            21..=23 => &mut pp.omega0[(vr - 21) as usize],
-            24..=26 => &mut pp.euler0[(vr - 24) as usize],
-            27 => &mut pp.mass_drop_time,
-            28 => &mut pp.mass_drop_fraction,
-            29 => &mut pp.solver_step,
             30 => &mut params.rho,
             31 => &mut params.omega_mr,
             32 => &mut params.gamma_fb,
@@ -260,12 +162,6 @@ impl PlantHiFiModel {
             48 => &mut sensors.noise_att,
             49 => &mut sensors.noise_omega,
             50 => &mut sensors.latency,
-            100 => &mut u.t_m,
-            101 => &mut u.t_t,
-            102 => &mut u.a_s,
-            103 => &mut u.b_s,
-            104..=106 => &mut u.f_ext[(vr - 104) as usize],
-            107..=109 => &mut u.tau_ext[(vr - 107) as usize],
             110..=112 => &mut inputs.wind[(vr - 110) as usize],
             _ => return None,
         })
@@ -369,14 +265,11 @@ impl Model for PlantHiFiModel {
         }
         self.sync_initial_state()?;
         let y = self.measured();
-        let euler = || heli::so3::euler_zyx(&y.r);
+        if let Some(out) = heli_plant_interface::output(&y, self.plant.mass(), vr) {
+            return Ok(out);
+        }
         let (flap, thrust) = self.plant.rotor(&self.plant.state, &self.inputs.plant);
         Ok(match vr {
-            200..=217 => y.to_vector()[(vr - 200) as usize],
-            218 => euler().0,
-            219 => euler().1,
-            220 => euler().2,
-            221 => self.plant.mass(),
             222 => flap.x,
             223 => flap.y,
             224 => thrust.x,

@@ -1,0 +1,147 @@
+//! The interface every HeliFMU plant shares with `HeliPlant.fmu`: the rows of
+//! its parameters, inputs and outputs (names, value references, units,
+//! starts), and where each of them lives in `heli`'s plant types. A plant FMU
+//! adds its derivative rows and any extra variables; the controller connects
+//! to any of them unchanged. No FMI symbols here, so every plant FMU can
+//! depend on it.
+
+use fmi2_layer::model::{ValueReference, Variable};
+use heli::plant::{PlantInputs, PlantState};
+use heli::PlantParams;
+
+const M: Option<&str> = Some("m");
+const MPS: Option<&str> = Some("m/s");
+const RAD: Option<&str> = Some("rad");
+const RPS: Option<&str> = Some("rad/s");
+const N: Option<&str> = Some("N");
+const NM: Option<&str> = Some("N.m");
+const NONE: Option<&str> = None;
+
+/// Value references of the velocity and rotation outputs (states in ME).
+pub const V: [ValueReference; 3] = [203, 204, 205];
+pub const R: [ValueReference; 9] = [206, 207, 208, 209, 210, 211, 212, 213, 214];
+/// Value references from here on are inputs, outputs and derivatives.
+pub const FIRST_INPUT_VR: ValueReference = 100;
+
+/// HeliPlant's parameters, inputs and outputs, in table order.
+#[rustfmt::skip]
+pub const ROWS: [Variable; 62] = [
+    Variable::parameter(0, "m", 8.2, Some("kg"), "mass m"),
+    Variable::parameter(1, "J_x", 0.18, Some("kg.m2"), "roll moment of inertia J_x"),
+    Variable::parameter(2, "J_y", 0.34, Some("kg.m2"), "pitch moment of inertia J_y"),
+    Variable::parameter(3, "J_z", 0.28, Some("kg.m2"), "yaw moment of inertia J_z"),
+    Variable::parameter(4, "g", 9.81, Some("m/s2"), "gravitational acceleration g"),
+    Variable::parameter(5, "h_m", 0.235, M, "main-rotor hub above the c.g. h_m"),
+    Variable::parameter(6, "l_m", 0.0, M, "main-rotor hub ahead of the c.g. l_m"),
+    Variable::parameter(7, "h_t", 0.08, M, "tail rotor above the c.g. h_t"),
+    Variable::parameter(8, "l_t", 0.91, M, "tail rotor behind the c.g. l_t"),
+    Variable::parameter(9, "L_b", 54.0, Some("N.m/rad"), "hub torsional stiffness, roll, L_b"),
+    Variable::parameter(10, "M_a", 54.0, Some("N.m/rad"), "hub torsional stiffness, pitch, M_a"),
+    Variable::parameter(11, "C_m", 0.002785, NONE, "main-rotor torque coefficient C_m of (7) [N^-0.5 m]"),
+    Variable::parameter(12, "D_m", 4.289, NM, "main-rotor profile torque D_m of (7)"),
+    Variable::parameter(13, "C_t", 0.003563, NONE, "tail-rotor torque coefficient C_t of (7) [N^-0.5 m]"),
+    Variable::parameter(14, "D_t", 0.03687, NM, "tail-rotor profile torque D_t of (7)"),
+    Variable::parameter(15, "p0_x", 5.0, M, "initial position x, earth frame"),
+    Variable::parameter(16, "p0_y", 5.0, M, "initial position y, earth frame"),
+    Variable::parameter(17, "p0_z", 0.0, M, "initial position z (up), earth frame"),
+    Variable::parameter(18, "v0_x", 0.0, MPS, "initial velocity x, earth frame"),
+    Variable::parameter(19, "v0_y", 0.0, MPS, "initial velocity y, earth frame"),
+    Variable::parameter(20, "v0_z", 0.0, MPS, "initial velocity z, earth frame"),
+    Variable::parameter(21, "omega0_x", 0.0, RPS, "initial body rate x"),
+    Variable::parameter(22, "omega0_y", 0.0, RPS, "initial body rate y"),
+    Variable::parameter(23, "omega0_z", 0.0, RPS, "initial body rate z"),
+    Variable::parameter(24, "phi0", 0.0, RAD, "initial roll (ZYX Euler)"),
+    Variable::parameter(25, "theta0", 0.0, RAD, "initial pitch (ZYX Euler)"),
+    Variable::parameter(26, "psi0", 0.0, RAD, "initial yaw (ZYX Euler)"),
+    Variable::parameter(27, "mass_drop_time", 30.0, Some("s"), "time of the mass drop"),
+    Variable::parameter(28, "mass_drop_fraction", 0.4, NONE, "fraction of m lost at mass_drop_time (0 disables) [1]"),
+    Variable::parameter(29, "solver_step", 0.001, Some("s"), "largest RK4 substep inside doStep"),
+    Variable::input(100, "T_m", 80.442, N, "main-rotor thrust T_m"),
+    Variable::input(101, "T_t", 6.921, N, "tail-rotor thrust T_t"),
+    Variable::input(102, "a_s", 0.0, RAD, "longitudinal flapping angle a_s"),
+    Variable::input(103, "b_s", 0.0, RAD, "lateral flapping angle b_s"),
+    Variable::input(104, "F_ext_x", 0.0, N, "external force x, earth frame"),
+    Variable::input(105, "F_ext_y", 0.0, N, "external force y, earth frame"),
+    Variable::input(106, "F_ext_z", 0.0, N, "external force z, earth frame"),
+    Variable::input(107, "tau_ext_x", 0.0, NM, "external torque x, body frame"),
+    Variable::input(108, "tau_ext_y", 0.0, NM, "external torque y, body frame"),
+    Variable::input(109, "tau_ext_z", 0.0, NM, "external torque z, body frame"),
+    Variable::output(200, "p_x", M, "position x, earth frame", &[200]),
+    Variable::output(201, "p_y", M, "position y, earth frame", &[201]),
+    Variable::output(202, "p_z", M, "position z (up), earth frame", &[202]),
+    Variable::output(203, "v_x", MPS, "velocity x, earth frame", &[203]),
+    Variable::output(204, "v_y", MPS, "velocity y, earth frame", &[204]),
+    Variable::output(205, "v_z", MPS, "velocity z, earth frame", &[205]),
+    Variable::output(206, "R_11", NONE, "rotation body to earth, row 1 column 1", &[206]),
+    Variable::output(207, "R_12", NONE, "rotation body to earth, row 1 column 2", &[207]),
+    Variable::output(208, "R_13", NONE, "rotation body to earth, row 1 column 3", &[208]),
+    Variable::output(209, "R_21", NONE, "rotation body to earth, row 2 column 1", &[209]),
+    Variable::output(210, "R_22", NONE, "rotation body to earth, row 2 column 2", &[210]),
+    Variable::output(211, "R_23", NONE, "rotation body to earth, row 2 column 3", &[211]),
+    Variable::output(212, "R_31", NONE, "rotation body to earth, row 3 column 1", &[212]),
+    Variable::output(213, "R_32", NONE, "rotation body to earth, row 3 column 2", &[213]),
+    Variable::output(214, "R_33", NONE, "rotation body to earth, row 3 column 3", &[214]),
+    Variable::output(215, "omega_x", RPS, "body angular velocity x", &[215]),
+    Variable::output(216, "omega_y", RPS, "body angular velocity y", &[216]),
+    Variable::output(217, "omega_z", RPS, "body angular velocity z", &[217]),
+    Variable::output(218, "phi", RAD, "roll angle (ZYX Euler), for plots", &R),
+    Variable::output(219, "theta", RAD, "pitch angle (ZYX Euler), for plots", &R),
+    Variable::output(220, "psi", RAD, "yaw angle (ZYX Euler), for plots", &R),
+    Variable::output(221, "mass", Some("kg"), "current mass (after the mass drop m (1 - mass_drop_fraction))", &[]),
+];
+
+/// The parameter or input of the plant interface stored under `vr`.
+pub fn slot<'a>(
+    params: &'a mut PlantParams,
+    inputs: &'a mut PlantInputs,
+    vr: ValueReference,
+) -> Option<&'a mut f64> {
+    let b = &mut params.body;
+    let r = &mut params.rotor;
+    Some(match vr {
+        0 => &mut b.m,
+        1..=3 => &mut b.j[(vr - 1) as usize],
+        4 => &mut b.g,
+        5 => &mut r.h_m,
+        6 => &mut r.l_m,
+        7 => &mut r.h_t,
+        8 => &mut r.l_t,
+        9 => &mut r.l_b,
+        10 => &mut r.m_a,
+        11 => &mut r.c_m,
+        12 => &mut r.d_m,
+        13 => &mut r.c_t,
+        14 => &mut r.d_t,
+        15..=17 => &mut params.p0[(vr - 15) as usize],
+        18..=20 => &mut params.v0[(vr - 18) as usize],
+        21..=23 => &mut params.omega0[(vr - 21) as usize],
+        24..=26 => &mut params.euler0[(vr - 24) as usize],
+        27 => &mut params.mass_drop_time,
+        28 => &mut params.mass_drop_fraction,
+        29 => &mut params.solver_step,
+        100 => &mut inputs.t_m,
+        101 => &mut inputs.t_t,
+        102 => &mut inputs.a_s,
+        103 => &mut inputs.b_s,
+        104..=106 => &mut inputs.f_ext[(vr - 104) as usize],
+        107..=109 => &mut inputs.tau_ext[(vr - 107) as usize],
+        _ => return None,
+    })
+}
+
+/// The output `vr` (200–221) of a plant whose (measured) state is `y` and
+/// whose mass is `mass`.
+pub fn output(y: &PlantState, mass: f64, vr: ValueReference) -> Option<f64> {
+    let euler = || heli::so3::euler_zyx(&y.r);
+    Some(match vr {
+        200..=202 => y.p[(vr - 200) as usize],
+        203..=205 => y.v[(vr - 203) as usize],
+        206..=214 => y.r[((vr - 206) as usize / 3, (vr - 206) as usize % 3)],
+        215..=217 => y.omega[(vr - 215) as usize],
+        218 => euler().0,
+        219 => euler().1,
+        220 => euler().2,
+        221 => mass,
+        _ => return None,
+    })
+}
