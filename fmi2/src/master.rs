@@ -10,6 +10,7 @@ use std::path::Path;
 
 use crate::library::Library;
 
+pub mod fuzz;
 pub mod raw;
 use crate::sys;
 

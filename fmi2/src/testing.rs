@@ -1,5 +1,7 @@
 //! Checks every FMU crate runs on its own table (one copy, not one per FMU).
 
+pub mod alloc;
+
 use crate::model::{Model, VarType};
 
 /// The checked-in golden XML at `path` is what the code generates.

@@ -7,7 +7,8 @@
 use std::path::PathBuf;
 
 pub type Ty = fmi2_layer::sys::fmi2Type;
-pub use fmi2_layer::master::raw::{Status, RawFmu, RawInstance, RawState, CS, DISCARD, ERROR, ME, OK};
+#[allow(unused_imports)]
+pub use fmi2_layer::master::raw::{RawFmu, RawInstance, RawState, Status, CS, DISCARD, ERROR, ME, OK};
 
 /// `target/release/lib<id>.so` (built by `cargo run --release -p build-fmu`).
 pub fn so_path(id: &str) -> PathBuf {
