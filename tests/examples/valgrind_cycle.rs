@@ -11,11 +11,22 @@ use std::path::PathBuf;
 use fmi2_layer::master::raw::{RawFmu, RawState, CS, OK};
 
 fn main() {
-    let repeats: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(3);
+    let repeats: usize = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(3);
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
-    for id in ["heli_controller", "heli_plant"] {
+    for (id, name) in [
+        ("heli_controller", "HeliController"),
+        ("heli_plant", "HeliPlant"),
+    ] {
         let path = root.join(format!("target/release/lib{id}.so"));
-        let fmu = RawFmu::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        // The checked-in XML (equal to the binary's, golden tests): only the
+        // fmi2 functions of the binary are called, as by any master.
+        let xml_path = root.join(format!("modelDescription/{name}.xml"));
+        let xml = std::fs::read_to_string(&xml_path).expect("modelDescription/*.xml");
+        let fmu =
+            RawFmu::load_with_model_description(&path, &xml).unwrap_or_else(|e| panic!("{e}"));
         let outputs = fmu.vrs("output");
         let mut y = vec![0.0; outputs.len()];
         let mut checksum = 0u64;
@@ -36,13 +47,19 @@ fn main() {
             // Roll back in memory and through the bytes, step again.
             let bytes = i.serialized_state().expect("serialize");
             let mut d = RawState::null();
-            assert_eq!(i.de_serialize_fmu_state(Some(&bytes), bytes.len(), Some(&mut d)), OK);
+            assert_eq!(
+                i.de_serialize_fmu_state(Some(&bytes), bytes.len(), Some(&mut d)),
+                OK
+            );
             assert_eq!(i.set_fmu_state(Some(&s)), OK);
             assert_eq!(i.do_step(5.001, 1e-3), OK);
             assert_eq!(i.set_fmu_state(Some(&d)), OK);
             assert_eq!(i.do_step(10.0, 1e-3), OK);
             // A few rejected calls (their log messages allocate and free).
-            assert_ne!(i.de_serialize_fmu_state(Some(&bytes[..10]), 10, Some(&mut RawState::null())), OK);
+            assert_ne!(
+                i.de_serialize_fmu_state(Some(&bytes[..10]), 10, Some(&mut RawState::null())),
+                OK
+            );
             assert_ne!(i.do_step(0.0, -1.0), OK);
             assert_eq!(i.free_fmu_state(Some(&mut s)), OK);
             assert_eq!(i.free_fmu_state(Some(&mut d)), OK);

@@ -71,7 +71,10 @@ fn one_hour_closed_loop_stays_orthonormal_and_flat() {
     let rss_end = rss();
     assert_eq!(pi.get_real(&meas_out, &mut meas), OK);
     let hover = [0.0, 0.0, 10.0];
-    let dist = (0..3).map(|i| (meas[i] - hover[i]).powi(2)).sum::<f64>().sqrt();
+    let dist = (0..3)
+        .map(|i| (meas[i] - hover[i]).powi(2))
+        .sum::<f64>()
+        .sqrt();
     println!(
         "long run: {steps} steps (3600 s) in {:.1} s; max |RᵀR − I| = {worst:.3e}; \
          RSS after 10 s {} KiB, after 3600 s {} KiB (growth {} KiB); distance to hover {dist:.2e} m",
@@ -80,6 +83,10 @@ fn one_hour_closed_loop_stays_orthonormal_and_flat() {
         rss_end / 1024,
         (rss_end as i64 - rss_warm as i64) / 1024
     );
-    assert!(rss_end <= rss_warm + 256 * 1024, "memory grew by {} bytes", rss_end - rss_warm);
+    assert!(
+        rss_end <= rss_warm + 256 * 1024,
+        "memory grew by {} bytes",
+        rss_end - rss_warm
+    );
     assert!(dist < 1.0, "the hover did not stay bounded: {dist} m");
 }

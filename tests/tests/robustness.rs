@@ -118,7 +118,10 @@ fn every_function_in_every_state_follows_the_fmi2_tables() {
                     tried += 1;
                     let log = inst.log.all();
                     let now = probe(&inst);
-                    let why = format!("{id} {} {name} in {state:?}", if ty == CS { "CS" } else { "ME" });
+                    let why = format!(
+                        "{id} {} {name} in {state:?}",
+                        if ty == CS { "CS" } else { "ME" }
+                    );
                     if ok {
                         allowed += 1;
                         // Allowed: OK, or Discard from a status getter with
@@ -191,12 +194,18 @@ fn instantiate_rejects_bad_arguments_and_logs() {
             (Some(&name), CS, None, "fmuGUID is a null pointer"),
             (Some(&name), CS, Some(&wrong), "wrong GUID"),
             (Some(&name), 2, Some(&guid), "fmuType 2"),
-            (Some(&name), u32::MAX as Ty, Some(&guid), "fmuType 4294967295"),
+            (
+                Some(&name),
+                u32::MAX as Ty,
+                Some(&guid),
+                "fmuType 4294967295",
+            ),
         ];
         for (n, ty, g, expect) in cases {
             let rec = Arc::new(Recorder::default());
             assert!(
-                fmu.instantiate_with(n, ty, g, Callbacks::Recording, false, &rec).is_none(),
+                fmu.instantiate_with(n, ty, g, Callbacks::Recording, false, &rec)
+                    .is_none(),
                 "{id}: {expect}"
             );
             let e = rec.errors();
@@ -204,10 +213,21 @@ fn instantiate_rejects_bad_arguments_and_logs() {
             assert!(e[0].contains(expect), "{id}: {e:?}");
         }
         // The other model's GUID.
-        let other = if id == "heli_plant" { controller() } else { plant() };
+        let other = if id == "heli_plant" {
+            controller()
+        } else {
+            plant()
+        };
         let rec = Arc::new(Recorder::default());
         assert!(fmu
-            .instantiate_with(Some(&name), CS, Some(&other.guid), Callbacks::Recording, false, &rec)
+            .instantiate_with(
+                Some(&name),
+                CS,
+                Some(&other.guid),
+                Callbacks::Recording,
+                false,
+                &rec
+            )
             .is_none());
         assert!(rec.errors()[0].contains("wrong GUID"));
         // No callbacks or no logger: nobody to tell, just NULL.
@@ -240,10 +260,26 @@ fn null_pointers_in_every_pointer_argument() {
         let mut x = [0.0];
         let mut i = [0];
         let n = |inst: &RawInstance<'_>, s, arg: &str| rejected(inst, s, arg);
-        n(&cs, cs.get_real_raw(None, 1, Some(&mut x)), "argument vr is a null pointer");
-        n(&cs, cs.get_real_raw(Some(&vr), 1, None), "argument value is a null pointer");
-        n(&cs, cs.set_real_raw(None, 1, Some(&[0.0])), "argument vr is a null pointer");
-        n(&cs, cs.set_real_raw(Some(&input), 1, None), "argument value is a null pointer");
+        n(
+            &cs,
+            cs.get_real_raw(None, 1, Some(&mut x)),
+            "argument vr is a null pointer",
+        );
+        n(
+            &cs,
+            cs.get_real_raw(Some(&vr), 1, None),
+            "argument value is a null pointer",
+        );
+        n(
+            &cs,
+            cs.set_real_raw(None, 1, Some(&[0.0])),
+            "argument vr is a null pointer",
+        );
+        n(
+            &cs,
+            cs.set_real_raw(Some(&input), 1, None),
+            "argument value is a null pointer",
+        );
         n(&cs, cs.get_integer_raw(None, 1, Some(&mut i)), "vr");
         n(&cs, cs.get_integer_raw(Some(&[50]), 1, None), "value");
         n(&cs, cs.set_integer_raw(None, 1, Some(&[0])), "vr");
@@ -252,26 +288,57 @@ fn null_pointers_in_every_pointer_argument() {
         n(&cs, cs.get_boolean_raw(Some(&vr), 1, None), "value");
         n(&cs, cs.set_boolean_raw(None, 1, Some(&[0])), "vr");
         n(&cs, cs.set_boolean_raw(Some(&vr), 1, None), "value");
-        n(&cs, cs.get_string_raw(None, 1, Some(&mut [std::ptr::null()])), "vr");
+        n(
+            &cs,
+            cs.get_string_raw(None, 1, Some(&mut [std::ptr::null()])),
+            "vr",
+        );
         n(&cs, cs.get_string_raw(Some(&vr), 1, None), "value");
         n(&cs, cs.set_string_raw(None, 1, Some(&[c""])), "vr");
         n(&cs, cs.set_string_raw(Some(&vr), 1, None), "value");
         n(&cs, cs.set_debug_logging_null(1), "categories");
-        n(&cs, cs.set_debug_logging(true, Some(&[None])), "categories[i]");
+        n(
+            &cs,
+            cs.set_debug_logging(true, Some(&[None])),
+            "categories[i]",
+        );
         n(&cs, cs.get_fmu_state(None), "FMUstate");
         n(&cs, cs.set_fmu_state(None), "FMUstate");
         n(&cs, cs.free_fmu_state(None), "FMUstate");
-        n(&cs, cs.serialized_fmu_state_size(None, Some(&mut 0)), "FMUstate");
+        n(
+            &cs,
+            cs.serialized_fmu_state_size(None, Some(&mut 0)),
+            "FMUstate",
+        );
         let mut s = RawState::null();
         assert_eq!(cs.get_fmu_state(Some(&mut s)), OK);
         n(&cs, cs.serialized_fmu_state_size(Some(&s), None), "size");
-        n(&cs, cs.serialize_fmu_state(None, Some(&mut [0; 8]), 8), "FMUstate");
+        n(
+            &cs,
+            cs.serialize_fmu_state(None, Some(&mut [0; 8]), 8),
+            "FMUstate",
+        );
         let bytes = cs.serialized_state().unwrap();
         let mut buf = vec![0u8; bytes.len()];
-        n(&cs, cs.serialize_fmu_state(Some(&s), None, bytes.len()), "serializedState");
-        assert_eq!(cs.serialize_fmu_state(Some(&s), Some(&mut buf), bytes.len()), OK);
-        n(&cs, cs.de_serialize_fmu_state(None, 64, Some(&mut RawState::null())), "serializedState");
-        n(&cs, cs.de_serialize_fmu_state(Some(&buf), buf.len(), None), "FMUstate");
+        n(
+            &cs,
+            cs.serialize_fmu_state(Some(&s), None, bytes.len()),
+            "serializedState",
+        );
+        assert_eq!(
+            cs.serialize_fmu_state(Some(&s), Some(&mut buf), bytes.len()),
+            OK
+        );
+        n(
+            &cs,
+            cs.de_serialize_fmu_state(None, 64, Some(&mut RawState::null())),
+            "serializedState",
+        );
+        n(
+            &cs,
+            cs.de_serialize_fmu_state(Some(&buf), buf.len(), None),
+            "FMUstate",
+        );
         assert_eq!(cs.free_fmu_state(Some(&mut s)), OK);
         assert!(s.is_null(), "fmi2FreeFMUstate clears the handle");
         // fmi2FreeFMUstate of a null handle is a no-op.
@@ -285,18 +352,46 @@ fn null_pointers_in_every_pointer_argument() {
         // all: any non-empty request is an error, nulls included.
         let e = cs.get_directional_derivative(None, 1, None, 1, None, None);
         n(&cs, e, "not supported");
-        n(&cs, cs.set_real_input_derivatives(None, 1, None, None), "not supported");
-        n(&cs, cs.get_real_output_derivatives(None, 1, None, None), "not supported");
+        n(
+            &cs,
+            cs.set_real_input_derivatives(None, 1, None, None),
+            "not supported",
+        );
+        n(
+            &cs,
+            cs.get_real_output_derivatives(None, 1, None, None),
+            "not supported",
+        );
         assert_eq!(probe(&cs), St::StepComplete, "{id}");
 
         let me = in_state(&fmu, id, ME, St::ContinuousTimeMode);
         let nx = fmu.n_states;
-        n(&me, me.set_continuous_states(None, nx), "argument x is a null pointer");
-        n(&me, me.get_continuous_states(None, nx), "argument array is a null pointer");
-        n(&me, me.get_derivatives(None, nx), "argument array is a null pointer");
+        n(
+            &me,
+            me.set_continuous_states(None, nx),
+            "argument x is a null pointer",
+        );
+        n(
+            &me,
+            me.get_continuous_states(None, nx),
+            "argument array is a null pointer",
+        );
+        n(
+            &me,
+            me.get_derivatives(None, nx),
+            "argument array is a null pointer",
+        );
         n(&me, me.get_nominals_of_continuous_states(None, nx), "array");
-        n(&me, me.completed_integrator_step(None, Some(&mut 0)), "enterEventMode");
-        n(&me, me.completed_integrator_step(Some(&mut 0), None), "terminateSimulation");
+        n(
+            &me,
+            me.completed_integrator_step(None, Some(&mut 0)),
+            "enterEventMode",
+        );
+        n(
+            &me,
+            me.completed_integrator_step(Some(&mut 0), None),
+            "terminateSimulation",
+        );
         assert_eq!(me.enter_event_mode(), OK);
         n(&me, me.new_discrete_states(None), "fmi2eventInfo");
         assert_eq!(probe(&me), St::EventMode, "{id}");
@@ -324,22 +419,62 @@ fn unknown_value_references_and_wrong_counts() {
             .filter(|v| !known.contains(v))
             .collect();
         for vr in unknown {
-            rejected(&inst, inst.get_real(&[vr], &mut [0.0]), "unknown value reference");
-            rejected(&inst, inst.set_real(&[vr], &[0.0]), "unknown value reference");
-            rejected(&inst, inst.get_integer_raw(Some(&[vr]), 1, Some(&mut [0])), "unknown value reference");
-            rejected(&inst, inst.set_integer(&[vr], &[0]), "unknown value reference");
-            rejected(&inst, inst.get_boolean_raw(Some(&[vr]), 1, Some(&mut [0])), "unknown value reference");
-            rejected(&inst, inst.set_string_raw(Some(&[vr]), 1, Some(&[c"x"])), "unknown value reference");
+            rejected(
+                &inst,
+                inst.get_real(&[vr], &mut [0.0]),
+                "unknown value reference",
+            );
+            rejected(
+                &inst,
+                inst.set_real(&[vr], &[0.0]),
+                "unknown value reference",
+            );
+            rejected(
+                &inst,
+                inst.get_integer_raw(Some(&[vr]), 1, Some(&mut [0])),
+                "unknown value reference",
+            );
+            rejected(
+                &inst,
+                inst.set_integer(&[vr], &[0]),
+                "unknown value reference",
+            );
+            rejected(
+                &inst,
+                inst.get_boolean_raw(Some(&[vr]), 1, Some(&mut [0])),
+                "unknown value reference",
+            );
+            rejected(
+                &inst,
+                inst.set_string_raw(Some(&[vr]), 1, Some(&[c"x"])),
+                "unknown value reference",
+            );
         }
         // A Real read as Integer and the reverse.
         let out = fmu.vrs("output")[0];
-        rejected(&inst, inst.get_integer_raw(Some(&[out]), 1, Some(&mut [0])), "is a Real variable");
-        rejected(&inst, inst.get_boolean_raw(Some(&[out]), 1, Some(&mut [0])), "is a Real variable");
+        rejected(
+            &inst,
+            inst.get_integer_raw(Some(&[out]), 1, Some(&mut [0])),
+            "is a Real variable",
+        );
+        rejected(
+            &inst,
+            inst.get_boolean_raw(Some(&[out]), 1, Some(&mut [0])),
+            "is a Real variable",
+        );
         // One bad vr among good ones: a set changes nothing.
         let input = fmu.vrs("input")[0];
         let before = inst.real(input).unwrap();
-        rejected(&inst, inst.set_real(&[input, 4096], &[before + 1.0, 0.0]), "unknown value reference");
-        assert_eq!(inst.real(input).unwrap().to_bits(), before.to_bits(), "{id}");
+        rejected(
+            &inst,
+            inst.set_real(&[input, 4096], &[before + 1.0, 0.0]),
+            "unknown value reference",
+        );
+        assert_eq!(
+            inst.real(input).unwrap().to_bits(),
+            before.to_bits(),
+            "{id}"
+        );
         // nvr = 0 is a valid empty request.
         assert_eq!(inst.get_real(&[], &mut []), OK);
         assert_eq!(inst.set_real(&[], &[]), OK);
@@ -365,8 +500,16 @@ fn do_step_arguments() {
         for t in [1e-3, -1e-3, 1.0, f64::NAN, f64::INFINITY] {
             rejected(&inst, inst.do_step(t, 1e-3), "currentCommunicationPoint");
         }
-        assert_eq!(inst.do_step(0.0, 1e-3), OK, "{id}: usable after the rejections");
-        rejected(&inst, inst.do_step(0.0, 1e-3), "does not match the FMU time");
+        assert_eq!(
+            inst.do_step(0.0, 1e-3),
+            OK,
+            "{id}: usable after the rejections"
+        );
+        rejected(
+            &inst,
+            inst.do_step(0.0, 1e-3),
+            "does not match the FMU time",
+        );
         assert_eq!(inst.do_step(1e-3, 1e-3), OK);
         // Past the stop time.
         let s = fmu.instantiate("stop", CS);
@@ -380,7 +523,11 @@ fn do_step_arguments() {
         rejected(&e, e.setup_experiment(None, f64::NAN, None), "startTime");
         rejected(&e, e.setup_experiment(None, 1.0, Some(0.5)), "stopTime");
         rejected(&e, e.setup_experiment(Some(-1.0), 0.0, None), "tolerance");
-        rejected(&e, e.setup_experiment(Some(f64::NAN), 0.0, None), "tolerance");
+        rejected(
+            &e,
+            e.setup_experiment(Some(f64::NAN), 0.0, None),
+            "tolerance",
+        );
         assert_eq!(e.setup_experiment(Some(1e-6), 0.0, Some(1.0)), OK);
         // ME: fmi2SetTime with a non-finite time.
         let me = in_state(&fmu, id, ME, St::EventMode);
@@ -393,13 +540,21 @@ fn do_step_arguments() {
 fn non_finite_inputs_are_rejected_and_change_nothing() {
     for (id, fmu) in both() {
         for ty in [CS, ME] {
-            let state = if ty == CS { St::StepComplete } else { St::ContinuousTimeMode };
+            let state = if ty == CS {
+                St::StepComplete
+            } else {
+                St::ContinuousTimeMode
+            };
             let inst = in_state(&fmu, id, ty, state);
             for vr in fmu.vrs("input") {
                 let before = inst.real(vr).unwrap();
                 for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, -f64::NAN] {
                     rejected(&inst, inst.set_real(&[vr], &[bad]), "is not finite");
-                    assert_eq!(inst.real(vr).unwrap().to_bits(), before.to_bits(), "{id} vr {vr}");
+                    assert_eq!(
+                        inst.real(vr).unwrap().to_bits(),
+                        before.to_bits(),
+                        "{id} vr {vr}"
+                    );
                 }
             }
             if ty == ME {
@@ -408,9 +563,17 @@ fn non_finite_inputs_are_rejected_and_change_nothing() {
                 assert_eq!(inst.get_continuous_states(Some(&mut x), nx), OK);
                 let good = x.clone();
                 x[0] = f64::NAN;
-                rejected(&inst, inst.set_continuous_states(Some(&x), nx), "non-finite");
+                rejected(
+                    &inst,
+                    inst.set_continuous_states(Some(&x), nx),
+                    "non-finite",
+                );
                 x[0] = f64::INFINITY;
-                rejected(&inst, inst.set_continuous_states(Some(&x), nx), "non-finite");
+                rejected(
+                    &inst,
+                    inst.set_continuous_states(Some(&x), nx),
+                    "non-finite",
+                );
                 let mut now = vec![0.0; nx];
                 assert_eq!(inst.get_continuous_states(Some(&mut now), nx), OK);
                 assert_eq!(now, good, "{id}: states unchanged");
@@ -463,7 +626,12 @@ fn invalid_parameters_are_rejected() {
             assert_eq!(i.enter_initialization_mode(), OK);
             assert_eq!(i.exit_initialization_mode(), OK);
             for k in 0..20 {
-                assert_eq!(i.do_step(k as f64 * 0.01, 0.01), OK, "{id}: {:?}", i.log.all());
+                assert_eq!(
+                    i.do_step(k as f64 * 0.01, 0.01),
+                    OK,
+                    "{id}: {:?}",
+                    i.log.all()
+                );
             }
             let outs = fmu.vrs("output");
             let mut v = vec![0.0; outs.len()];
@@ -476,7 +644,11 @@ fn invalid_parameters_are_rejected() {
         for name in ["m", "J_x", "solver_step"] {
             let vr = fmu.vr(name);
             let before = i.real(vr).unwrap();
-            rejected(&i, i.set_real(&[vr], &[before * 2.0]), "is fixed and cannot be set after initialization");
+            rejected(
+                &i,
+                i.set_real(&[vr], &[before * 2.0]),
+                "is fixed and cannot be set after initialization",
+            );
             assert_eq!(i.real(vr).unwrap().to_bits(), before.to_bits());
         }
         if id == "heli_controller" {
@@ -502,7 +674,11 @@ fn a_failed_step_goes_to_error_and_reset_recovers() {
         assert_eq!(again.setup_experiment(None, 0.0, None), OK);
         assert_eq!(again.enter_initialization_mode(), OK);
         assert_eq!(again.exit_initialization_mode(), OK);
-        rejected(&again, again.do_step(0.0, 1e-3), "fmi2DoStep: step from t = 0");
+        rejected(
+            &again,
+            again.do_step(0.0, 1e-3),
+            "fmi2DoStep: step from t = 0",
+        );
         // Outputs in Error are finite or an error, never NaN.
         for vr in fmu.vrs("output") {
             match inst.real(vr) {
@@ -565,12 +741,19 @@ fn rollback_at_arbitrary_points_is_bit_exact() {
             assert_eq!(inst.get_fmu_state(Some(&mut s)), OK);
             let bytes = inst.serialized_state().unwrap();
             let first = trajectory(&inst, done, ahead, h);
-            assert_eq!(first[..], reference[done..done + ahead], "{id} at step {done}");
+            assert_eq!(
+                first[..],
+                reference[done..done + ahead],
+                "{id} at step {done}"
+            );
             // In memory.
             assert_eq!(inst.set_fmu_state(Some(&s)), OK);
             assert_eq!(trajectory(&inst, done, ahead, h), first, "{id}");
             // Through the bytes (a fresh handle and a reused one).
-            assert_eq!(inst.de_serialize_fmu_state(Some(&bytes), bytes.len(), Some(&mut bytes_state)), OK);
+            assert_eq!(
+                inst.de_serialize_fmu_state(Some(&bytes), bytes.len(), Some(&mut bytes_state)),
+                OK
+            );
             assert_eq!(inst.set_fmu_state(Some(&bytes_state)), OK);
             assert_eq!(trajectory(&inst, done, ahead, h), first, "{id}");
             done += ahead;
@@ -580,7 +763,11 @@ fn rollback_at_arbitrary_points_is_bit_exact() {
         assert_eq!(other.set_fmu_state(Some(&s)), OK);
         assert_eq!(inst.set_fmu_state(Some(&s)), OK);
         let k_s = (inst.last_successful_time().unwrap() / h).round() as usize;
-        assert_eq!(trajectory(&other, k_s, 50, h), trajectory(&inst, k_s, 50, h), "{id}");
+        assert_eq!(
+            trajectory(&other, k_s, 50, h),
+            trajectory(&inst, k_s, 50, h),
+            "{id}"
+        );
         assert_eq!(inst.free_fmu_state(Some(&mut s)), OK);
         assert_eq!(inst.free_fmu_state(Some(&mut bytes_state)), OK);
     }
@@ -621,7 +808,11 @@ fn truncated_corrupted_and_foreign_bytes_are_rejected() {
         }
         // Foreign bytes, garbage, and an announced length beyond the buffer.
         assert_eq!(try_bytes(foreign), ERROR);
-        assert!(last_error(inst).contains("another model"), "{:?}", inst.log.all());
+        assert!(
+            last_error(inst).contains("another model"),
+            "{:?}",
+            inst.log.all()
+        );
         assert_eq!(try_bytes(&vec![0xAB; good.len()]), ERROR);
         let mut b = good.clone();
         b[20..28].copy_from_slice(&u64::MAX.to_le_bytes());
@@ -636,7 +827,10 @@ fn truncated_corrupted_and_foreign_bytes_are_rejected() {
         assert_eq!(inst.get_fmu_state(Some(&mut s)), OK);
         let mut small = vec![0u8; good.len() - 1];
         let n = small.len();
-        assert_eq!(inst.serialize_fmu_state(Some(&s), Some(&mut small), n), ERROR);
+        assert_eq!(
+            inst.serialize_fmu_state(Some(&s), Some(&mut small), n),
+            ERROR
+        );
         assert_eq!(inst.free_fmu_state(Some(&mut s)), OK);
         inst.log.clear();
         assert_eq!(probe(inst), St::StepComplete, "usable after all that");
@@ -700,6 +894,9 @@ fn reset_gives_a_bit_identical_second_run() {
 
 // ---- 4. threads -----------------------------------------------------------------
 
+/// The output bits after each step.
+type Trajectory = Vec<Vec<u64>>;
+
 /// Instance `k` of an FMU: its own input offset, so that no two agree.
 fn threaded_run(fmu: &RawFmu, k: usize) -> Vec<Vec<u64>> {
     let i = fmu.instantiate(&format!("inst{k}"), CS);
@@ -716,13 +913,13 @@ fn threaded_run(fmu: &RawFmu, k: usize) -> Vec<Vec<u64>> {
 fn many_instances_in_threads_match_a_sequential_run() {
     let fmus = both();
     const N: usize = 16;
-    let sequential: Vec<Vec<Vec<Vec<u64>>>> = fmus
+    let sequential: Vec<Vec<Trajectory>> = fmus
         .iter()
         .map(|(_, f)| (0..N).map(|k| threaded_run(f, k)).collect())
         .collect();
     // 4 threads, each takes every 4th instance of both FMUs, interleaved
     // step by step between its instances of the two FMUs.
-    let concurrent: Vec<Vec<(usize, usize, Vec<Vec<u64>>)>> = std::thread::scope(|s| {
+    let concurrent: Vec<Vec<(usize, usize, Trajectory)>> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..4)
             .map(|t| {
                 let fmus = &fmus;

@@ -166,7 +166,7 @@ impl<'f> Driver<'f> {
                 n,
                 (!null_b).then_some(&mut vec![std::ptr::null(); n][..]),
             ),
-            10 | 11 | 12 => {
+            10..=12 => {
                 for (v, x) in vr.iter().zip(reals.iter_mut()) {
                     if self.solver_steps.contains(v) && x.is_finite() && *x > 0.0 {
                         *x = x.max(MIN_SOLVER_STEP);
@@ -214,12 +214,11 @@ impl<'f> Driver<'f> {
                     2 => bytes.extend((0..b.u8()).map(|_| b.u8())),
                     _ => {}
                 }
-                let s = inst.de_serialize_fmu_state(
+                inst.de_serialize_fmu_state(
                     (!null_a).then_some(&bytes[..]),
                     bytes.len(),
                     (!null_b).then_some(&mut states[slot]),
-                );
-                s
+                )
             }
             23 => inst.get_directional_derivative(
                 vra,
@@ -246,7 +245,7 @@ impl<'f> Driver<'f> {
                 }
                 inst.set_continuous_states((!null_a).then_some(&x[..]), m)
             }
-            31 | 32 | 33 | 34 => {
+            31..=34 => {
                 let m = if b.bool() { nx } else { n };
                 let mut x = vec![0.0; m];
                 let xs = (!null_a).then_some(&mut x[..]);
@@ -271,7 +270,7 @@ impl<'f> Driver<'f> {
                 (!null_b).then_some(&ints[..]),
                 Some(&mut reals[..]),
             ),
-            37 | 38 | 39 => {
+            37..=39 => {
                 // Mostly a well-formed step at the current time.
                 let t = inst.last_successful_time().unwrap_or(0.0);
                 let (t, h) = match b.u8() % 8 {
@@ -279,7 +278,11 @@ impl<'f> Driver<'f> {
                     1 => (t, self.real(b)),
                     _ => (t, [1e-3, 1e-2, 0.1, 1e-4][b.u8() as usize % 4]),
                 };
-                let h = if h.is_finite() && h > 0.0 { h.min(MAX_STEP) } else { h };
+                let h = if h.is_finite() && h > 0.0 {
+                    h.min(MAX_STEP)
+                } else {
+                    h
+                };
                 inst.do_step(t, h)
             }
             40 => inst.cancel_step(),
@@ -357,7 +360,7 @@ pub fn run(fmu: &RawFmu, data: &[u8]) -> Stats {
                 insts[k] = fmu.instantiate_with(name, ty, guid, cb, b.bool(), &rec);
                 d.stats.calls += 1;
                 // A fresh instance is usually brought up to stepping.
-                if let (Some(i), true) = (&insts[k], b.u8() % 4 != 0) {
+                if let (Some(i), true) = (&insts[k], !b.u8().is_multiple_of(4)) {
                     let s = [
                         i.setup_experiment(None, 0.0, None),
                         i.enter_initialization_mode(),

@@ -247,9 +247,7 @@ fn callbacks(rec: &Arc<Recorder>) -> sys::fmi2CallbackFunctions {
     // '%'); on the supported C ABIs (x86-64 SysV, AArch64) fixed arguments are
     // passed identically to a variadic and a non-variadic function. Stable
     // Rust cannot define a C-variadic function.
-    let logger = unsafe {
-        std::mem::transmute::<Fixed, sys::fmi2CallbackLogger>(record as Fixed)
-    };
+    let logger = unsafe { std::mem::transmute::<Fixed, sys::fmi2CallbackLogger>(record as Fixed) };
     sys::fmi2CallbackFunctions {
         logger,
         allocateMemory: None,
@@ -257,6 +255,16 @@ fn callbacks(rec: &Arc<Recorder>) -> sys::fmi2CallbackFunctions {
         stepFinished: None,
         componentEnvironment: Arc::as_ptr(rec) as *mut c_void,
     }
+}
+
+/// The function pointer of type `F` at the symbol address `p`.
+///
+/// # Safety
+/// `F` must be the `extern "C"` function pointer type of the function at `p`.
+unsafe fn fn_from<F: Copy>(p: *mut c_void) -> F {
+    assert_eq!(std::mem::size_of::<F>(), std::mem::size_of::<*mut c_void>());
+    // SAFETY: same size (asserted); the caller guarantees the type.
+    unsafe { std::mem::transmute_copy::<*mut c_void, F>(&p) }
 }
 
 /// One FMU binary, dlopened or linked.
@@ -301,8 +309,23 @@ fn starts_of(xml: &str) -> Vec<(u32, f64)> {
 }
 
 impl RawFmu {
-    /// dlopen the FMU shared library at `path`.
+    /// dlopen the FMU shared library at `path`; the model description comes
+    /// from the binary (`fmi2_layer_model_description`).
     pub fn load(path: &Path) -> Result<RawFmu, String> {
+        Self::load_impl(path, None)
+    }
+
+    /// dlopen the FMU shared library at `path` with the modelDescription.xml
+    /// text `xml` (e.g. the checked-in one), without calling the binary's
+    /// `fmi2_layer_model_description`, exactly as a master that never calls
+    /// anything but the fmi2 functions. (That symbol caches the XML in a
+    /// process-wide static of the library, which dlclose cannot free: a
+    /// one-off allocation per dlopen that valgrind reports as lost.)
+    pub fn load_with_model_description(path: &Path, xml: &str) -> Result<RawFmu, String> {
+        Self::load_impl(path, Some(xml.to_owned()))
+    }
+
+    fn load_impl(path: &Path, xml: Option<String>) -> Result<RawFmu, String> {
         let library = Library::open(path)?;
         let c_path = CString::new(path.to_string_lossy().as_bytes()).map_err(|e| e.to_string())?;
         // SAFETY: valid C string; the library is already loaded by
@@ -327,7 +350,7 @@ impl RawFmu {
                     // SAFETY: the symbol is the `extern "C"` function of that
                     // name emitted by `export_fmu!`, whose signature is the
                     // FMI 2.0 one spelled by the field's type.
-                    $field: unsafe { std::mem::transmute::<*mut c_void, _>(sym($name)?) },
+                    $field: unsafe { fn_from(sym($name)?) },
                 )* }
             };
         }
@@ -378,23 +401,35 @@ impl RawFmu {
             get_string_status = "fmi2GetStringStatus",
             model_description = "fmi2_layer_model_description",
         };
-        Self::new(f, handle, Some(library))
+        Self::new(f, handle, Some(library), xml)
     }
 
     /// The FMU crate linked into this binary (see [`crate::linked_fns!`]).
     pub fn linked(f: Fns) -> RawFmu {
-        Self::new(f, ptr::null_mut(), None).expect("the linked FMU has a model description")
+        Self::new(f, ptr::null_mut(), None, None).expect("the linked FMU has a model description")
     }
 
-    fn new(f: Fns, handle: *mut c_void, library: Option<Library>) -> Result<RawFmu, String> {
-        // SAFETY: the `fmi2_layer_model_description` of `export_fmu!`: no
-        // arguments, returns null or a string owned by the library.
-        let p = unsafe { (f.model_description)() };
-        if p.is_null() {
-            return Err("the FMU returned no model description".into());
-        }
-        let xml = lossy(p);
-        let tag = &xml[xml.find("<fmiModelDescription").ok_or("no fmiModelDescription")?..];
+    fn new(
+        f: Fns,
+        handle: *mut c_void,
+        library: Option<Library>,
+        xml: Option<String>,
+    ) -> Result<RawFmu, String> {
+        let xml = match xml {
+            Some(x) => x,
+            None => {
+                // SAFETY: the `fmi2_layer_model_description` of `export_fmu!`:
+                // no arguments, returns null or a string owned by the library.
+                let p = unsafe { (f.model_description)() };
+                if p.is_null() {
+                    return Err("the FMU returned no model description".into());
+                }
+                lossy(p)
+            }
+        };
+        let tag = &xml[xml
+            .find("<fmiModelDescription")
+            .ok_or("no fmiModelDescription")?..];
         let tag = &tag[..tag.find('>').ok_or("unterminated tag")?];
         let guid = CString::new(attr(tag, "guid").ok_or("no guid")?).map_err(|e| e.to_string())?;
         let n_event_indicators = attr(tag, "numberOfEventIndicators")
@@ -496,8 +531,15 @@ impl RawFmu {
     pub fn instantiate(&self, name: &str, ty: sys::fmi2Type) -> RawInstance<'_> {
         let rec = Arc::new(Recorder::default());
         let n = CString::new(name).expect("name without NUL");
-        self.instantiate_with(Some(&n), ty, Some(&self.guid), Callbacks::Recording, false, &rec)
-            .unwrap_or_else(|| panic!("fmi2Instantiate failed: {:?}", rec.all()))
+        self.instantiate_with(
+            Some(&n),
+            ty,
+            Some(&self.guid),
+            Callbacks::Recording,
+            false,
+            &rec,
+        )
+        .unwrap_or_else(|| panic!("fmi2Instantiate failed: {:?}", rec.all()))
     }
 
     /// Every function that takes a component, called with a null component
@@ -521,46 +563,132 @@ impl RawFmu {
         unsafe {
             (f.free_instance)(n);
             vec![
-                ("fmi2SetDebugLogging", (f.set_debug_logging)(n, 0, 0, ptr::null())),
-                ("fmi2SetupExperiment", (f.setup_experiment)(n, 0, 0.0, 0.0, 0, 0.0)),
-                ("fmi2EnterInitializationMode", (f.enter_initialization_mode)(n)),
-                ("fmi2ExitInitializationMode", (f.exit_initialization_mode)(n)),
+                (
+                    "fmi2SetDebugLogging",
+                    (f.set_debug_logging)(n, 0, 0, ptr::null()),
+                ),
+                (
+                    "fmi2SetupExperiment",
+                    (f.setup_experiment)(n, 0, 0.0, 0.0, 0, 0.0),
+                ),
+                (
+                    "fmi2EnterInitializationMode",
+                    (f.enter_initialization_mode)(n),
+                ),
+                (
+                    "fmi2ExitInitializationMode",
+                    (f.exit_initialization_mode)(n),
+                ),
                 ("fmi2Terminate", (f.terminate)(n)),
                 ("fmi2Reset", (f.reset)(n)),
-                ("fmi2GetReal", (f.get_real)(n, vr.as_ptr(), 1, x.as_mut_ptr())),
-                ("fmi2GetInteger", (f.get_integer)(n, vr.as_ptr(), 1, i.as_mut_ptr())),
-                ("fmi2GetBoolean", (f.get_boolean)(n, vr.as_ptr(), 1, i.as_mut_ptr())),
-                ("fmi2GetString", (f.get_string)(n, vr.as_ptr(), 1, &mut strp)),
+                (
+                    "fmi2GetReal",
+                    (f.get_real)(n, vr.as_ptr(), 1, x.as_mut_ptr()),
+                ),
+                (
+                    "fmi2GetInteger",
+                    (f.get_integer)(n, vr.as_ptr(), 1, i.as_mut_ptr()),
+                ),
+                (
+                    "fmi2GetBoolean",
+                    (f.get_boolean)(n, vr.as_ptr(), 1, i.as_mut_ptr()),
+                ),
+                (
+                    "fmi2GetString",
+                    (f.get_string)(n, vr.as_ptr(), 1, &mut strp),
+                ),
                 ("fmi2SetReal", (f.set_real)(n, vr.as_ptr(), 1, x.as_ptr())),
-                ("fmi2SetInteger", (f.set_integer)(n, vr.as_ptr(), 1, i.as_ptr())),
-                ("fmi2SetBoolean", (f.set_boolean)(n, vr.as_ptr(), 1, i.as_ptr())),
-                ("fmi2SetString", (f.set_string)(n, vr.as_ptr(), 1, &c"".as_ptr())),
+                (
+                    "fmi2SetInteger",
+                    (f.set_integer)(n, vr.as_ptr(), 1, i.as_ptr()),
+                ),
+                (
+                    "fmi2SetBoolean",
+                    (f.set_boolean)(n, vr.as_ptr(), 1, i.as_ptr()),
+                ),
+                (
+                    "fmi2SetString",
+                    (f.set_string)(n, vr.as_ptr(), 1, &c"".as_ptr()),
+                ),
                 ("fmi2GetFMUstate", (f.get_fmu_state)(n, &mut s)),
                 ("fmi2SetFMUstate", (f.set_fmu_state)(n, s)),
                 ("fmi2FreeFMUstate", (f.free_fmu_state)(n, &mut s)),
-                ("fmi2SerializedFMUstateSize", (f.serialized_fmu_state_size)(n, s, &mut sz)),
-                ("fmi2SerializeFMUstate", (f.serialize_fmu_state)(n, s, out.as_mut_ptr().cast(), 8)),
-                ("fmi2DeSerializeFMUstate", (f.de_serialize_fmu_state)(n, bytes.as_ptr().cast(), 8, &mut s)),
-                ("fmi2GetDirectionalDerivative", (f.get_directional_derivative)(n, vr.as_ptr(), 1, vr.as_ptr(), 1, x.as_ptr(), x.as_mut_ptr())),
+                (
+                    "fmi2SerializedFMUstateSize",
+                    (f.serialized_fmu_state_size)(n, s, &mut sz),
+                ),
+                (
+                    "fmi2SerializeFMUstate",
+                    (f.serialize_fmu_state)(n, s, out.as_mut_ptr().cast(), 8),
+                ),
+                (
+                    "fmi2DeSerializeFMUstate",
+                    (f.de_serialize_fmu_state)(n, bytes.as_ptr().cast(), 8, &mut s),
+                ),
+                (
+                    "fmi2GetDirectionalDerivative",
+                    (f.get_directional_derivative)(
+                        n,
+                        vr.as_ptr(),
+                        1,
+                        vr.as_ptr(),
+                        1,
+                        x.as_ptr(),
+                        x.as_mut_ptr(),
+                    ),
+                ),
                 ("fmi2EnterEventMode", (f.enter_event_mode)(n)),
                 ("fmi2NewDiscreteStates", (f.new_discrete_states)(n, &mut e)),
-                ("fmi2EnterContinuousTimeMode", (f.enter_continuous_time_mode)(n)),
-                ("fmi2CompletedIntegratorStep", (f.completed_integrator_step)(n, 1, &mut b, &mut i[0])),
+                (
+                    "fmi2EnterContinuousTimeMode",
+                    (f.enter_continuous_time_mode)(n),
+                ),
+                (
+                    "fmi2CompletedIntegratorStep",
+                    (f.completed_integrator_step)(n, 1, &mut b, &mut i[0]),
+                ),
                 ("fmi2SetTime", (f.set_time)(n, 0.0)),
-                ("fmi2SetContinuousStates", (f.set_continuous_states)(n, x.as_ptr(), 1)),
-                ("fmi2GetDerivatives", (f.get_derivatives)(n, x.as_mut_ptr(), 1)),
-                ("fmi2GetEventIndicators", (f.get_event_indicators)(n, x.as_mut_ptr(), 1)),
-                ("fmi2GetContinuousStates", (f.get_continuous_states)(n, x.as_mut_ptr(), 1)),
-                ("fmi2GetNominalsOfContinuousStates", (f.get_nominals_of_continuous_states)(n, x.as_mut_ptr(), 1)),
-                ("fmi2SetRealInputDerivatives", (f.set_real_input_derivatives)(n, vr.as_ptr(), 1, i.as_ptr(), x.as_ptr())),
-                ("fmi2GetRealOutputDerivatives", (f.get_real_output_derivatives)(n, vr.as_ptr(), 1, i.as_ptr(), x.as_mut_ptr())),
+                (
+                    "fmi2SetContinuousStates",
+                    (f.set_continuous_states)(n, x.as_ptr(), 1),
+                ),
+                (
+                    "fmi2GetDerivatives",
+                    (f.get_derivatives)(n, x.as_mut_ptr(), 1),
+                ),
+                (
+                    "fmi2GetEventIndicators",
+                    (f.get_event_indicators)(n, x.as_mut_ptr(), 1),
+                ),
+                (
+                    "fmi2GetContinuousStates",
+                    (f.get_continuous_states)(n, x.as_mut_ptr(), 1),
+                ),
+                (
+                    "fmi2GetNominalsOfContinuousStates",
+                    (f.get_nominals_of_continuous_states)(n, x.as_mut_ptr(), 1),
+                ),
+                (
+                    "fmi2SetRealInputDerivatives",
+                    (f.set_real_input_derivatives)(n, vr.as_ptr(), 1, i.as_ptr(), x.as_ptr()),
+                ),
+                (
+                    "fmi2GetRealOutputDerivatives",
+                    (f.get_real_output_derivatives)(n, vr.as_ptr(), 1, i.as_ptr(), x.as_mut_ptr()),
+                ),
                 ("fmi2DoStep", (f.do_step)(n, 0.0, 0.001, 1)),
                 ("fmi2CancelStep", (f.cancel_step)(n)),
                 ("fmi2GetStatus", (f.get_status)(n, 0, &mut st)),
                 ("fmi2GetRealStatus", (f.get_real_status)(n, 2, &mut x[0])),
-                ("fmi2GetIntegerStatus", (f.get_integer_status)(n, 0, &mut i[0])),
+                (
+                    "fmi2GetIntegerStatus",
+                    (f.get_integer_status)(n, 0, &mut i[0]),
+                ),
                 ("fmi2GetBooleanStatus", (f.get_boolean_status)(n, 3, &mut b)),
-                ("fmi2GetStringStatus", (f.get_string_status)(n, 1, &mut strp)),
+                (
+                    "fmi2GetStringStatus",
+                    (f.get_string_status)(n, 1, &mut strp),
+                ),
             ]
         }
     }
@@ -656,8 +784,11 @@ impl RawInstance<'_> {
     }
 
     pub fn set_debug_logging(&self, on: bool, categories: Option<&[Option<&CStr>]>) -> Status {
-        let v: Option<Vec<sys::fmi2String>> =
-            categories.map(|c| c.iter().map(|s| s.map_or(ptr::null(), CStr::as_ptr)).collect());
+        let v: Option<Vec<sys::fmi2String>> = categories.map(|c| {
+            c.iter()
+                .map(|s| s.map_or(ptr::null(), CStr::as_ptr))
+                .collect()
+        });
         let n = v.as_ref().map_or(0, Vec::len);
         let p = v.as_ref().map_or(ptr::null(), |v| v.as_ptr());
         // SAFETY: see the impl comment.
@@ -706,12 +837,22 @@ impl RawInstance<'_> {
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.get_real)(self.c, a, n, b) }
     }
-    pub fn get_integer_raw(&self, vr: Option<&[u32]>, n: usize, mut v: Option<&mut [i32]>) -> Status {
+    pub fn get_integer_raw(
+        &self,
+        vr: Option<&[u32]>,
+        n: usize,
+        mut v: Option<&mut [i32]>,
+    ) -> Status {
         let (a, b) = (ptr_of(&vr, n), mut_ptr_of(&mut v, n));
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.get_integer)(self.c, a, n, b) }
     }
-    pub fn get_boolean_raw(&self, vr: Option<&[u32]>, n: usize, mut v: Option<&mut [i32]>) -> Status {
+    pub fn get_boolean_raw(
+        &self,
+        vr: Option<&[u32]>,
+        n: usize,
+        mut v: Option<&mut [i32]>,
+    ) -> Status {
         let (a, b) = (ptr_of(&vr, n), mut_ptr_of(&mut v, n));
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.get_boolean)(self.c, a, n, b) }
@@ -787,20 +928,34 @@ impl RawInstance<'_> {
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.free_fmu_state)(self.c, p) }
     }
-    pub fn serialized_fmu_state_size(&self, s: Option<&RawState>, size: Option<&mut usize>) -> Status {
+    pub fn serialized_fmu_state_size(
+        &self,
+        s: Option<&RawState>,
+        size: Option<&mut usize>,
+    ) -> Status {
         let p = s.map_or(ptr::null_mut(), |s| s.0);
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.serialized_fmu_state_size)(self.c, p, out_ptr(size)) }
     }
     /// fmi2SerializeFMUstate into `buf` announcing `size <= buf.len()` bytes.
-    pub fn serialize_fmu_state(&self, s: Option<&RawState>, mut buf: Option<&mut [u8]>, size: usize) -> Status {
+    pub fn serialize_fmu_state(
+        &self,
+        s: Option<&RawState>,
+        mut buf: Option<&mut [u8]>,
+        size: usize,
+    ) -> Status {
         let p = s.map_or(ptr::null_mut(), |s| s.0);
         let b = mut_ptr_of(&mut buf, size);
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.serialize_fmu_state)(self.c, p, b.cast(), size) }
     }
     /// fmi2DeSerializeFMUstate of the first `size <= bytes.len()` bytes.
-    pub fn de_serialize_fmu_state(&self, bytes: Option<&[u8]>, size: usize, s: Option<&mut RawState>) -> Status {
+    pub fn de_serialize_fmu_state(
+        &self,
+        bytes: Option<&[u8]>,
+        size: usize,
+        s: Option<&mut RawState>,
+    ) -> Status {
         let b = ptr_of(&bytes, size);
         let p = out_ptr(s.map(|s| &mut s.0));
         // SAFETY: see the impl comment.
@@ -861,7 +1016,11 @@ impl RawInstance<'_> {
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.enter_continuous_time_mode)(self.c) }
     }
-    pub fn completed_integrator_step(&self, enter: Option<&mut i32>, term: Option<&mut i32>) -> Status {
+    pub fn completed_integrator_step(
+        &self,
+        enter: Option<&mut i32>,
+        term: Option<&mut i32>,
+    ) -> Status {
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.completed_integrator_step)(self.c, 1, out_ptr(enter), out_ptr(term)) }
     }
@@ -940,7 +1099,11 @@ impl RawInstance<'_> {
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.get_boolean_status)(self.c, kind, out_ptr(v)) }
     }
-    pub fn get_string_status(&self, kind: sys::fmi2StatusKind, v: Option<&mut sys::fmi2String>) -> Status {
+    pub fn get_string_status(
+        &self,
+        kind: sys::fmi2StatusKind,
+        v: Option<&mut sys::fmi2String>,
+    ) -> Status {
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.get_string_status)(self.c, kind, out_ptr(v)) }
     }
@@ -1022,9 +1185,14 @@ impl RawInstance<'_> {
                 }
                 st
             }
-            "fmi2GetDirectionalDerivative" => {
-                self.get_directional_derivative(Some(&[]), 0, Some(&[]), 0, Some(&[]), Some(&mut []))
-            }
+            "fmi2GetDirectionalDerivative" => self.get_directional_derivative(
+                Some(&[]),
+                0,
+                Some(&[]),
+                0,
+                Some(&[]),
+                Some(&mut []),
+            ),
             "fmi2EnterEventMode" => self.enter_event_mode(),
             "fmi2NewDiscreteStates" => self.new_discrete_states(Some(&mut Default::default())),
             "fmi2EnterContinuousTimeMode" => self.enter_continuous_time_mode(),

@@ -8,7 +8,9 @@ use std::path::PathBuf;
 
 pub type Ty = fmi2_layer::sys::fmi2Type;
 #[allow(unused_imports)]
-pub use fmi2_layer::master::raw::{RawFmu, RawInstance, RawState, Status, CS, DISCARD, ERROR, ME, OK};
+pub use fmi2_layer::master::raw::{
+    RawFmu, RawInstance, RawState, Status, CS, DISCARD, ERROR, ME, OK,
+};
 
 /// `target/release/lib<id>.so` (built by `cargo run --release -p build-fmu`).
 pub fn so_path(id: &str) -> PathBuf {
@@ -128,7 +130,12 @@ pub fn arm_failure(inst: &RawInstance<'_>, id: &str) {
         assert_eq!(inst.set_integer(&[f.vr("reference")], &[0]), OK);
         assert_eq!(inst.set_real(&[f.vr("a_ref_z")], &[-30.0]), OK);
     } else {
-        assert_eq!(inst.set_real(&[f.vr("T_m")], &[1e300]), OK, "{:?}", inst.log.all());
+        assert_eq!(
+            inst.set_real(&[f.vr("T_m")], &[1e300]),
+            OK,
+            "{:?}",
+            inst.log.all()
+        );
     }
 }
 
@@ -148,7 +155,10 @@ pub fn in_state<'a>(fmu: &'a RawFmu, id: &str, ty: Ty, state: St) -> RawInstance
             let cs = in_state(fmu, id, CS, St::Error);
             let bytes = cs.serialized_state().expect("serialize in Error");
             let mut s = RawState::null();
-            ok(inst.de_serialize_fmu_state(Some(&bytes), bytes.len(), Some(&mut s)), "deserialize");
+            ok(
+                inst.de_serialize_fmu_state(Some(&bytes), bytes.len(), Some(&mut s)),
+                "deserialize",
+            );
             ok(inst.set_fmu_state(Some(&s)), "set state");
             ok(inst.free_fmu_state(Some(&mut s)), "free state");
         }
@@ -168,6 +178,10 @@ pub fn in_state<'a>(fmu: &'a RawFmu, id: &str, ty: Ty, state: St) -> RawInstance
         }
     }
     inst.log.clear();
-    assert_eq!(probe(&inst), observable(ty, state), "{id}: probe of {state:?}");
+    assert_eq!(
+        probe(&inst),
+        observable(ty, state),
+        "{id}: probe of {state:?}"
+    );
     inst
 }
