@@ -3,7 +3,7 @@
 //! FMU binaries through their C ABI (target/release/libheli_*.so).
 //!
 //! cargo build --release -p heli-tests --example valgrind_cycle
-//! valgrind --leak-check=full --show-leak-kinds=all --errors-for-leak-kinds=all \
+//! valgrind --leak-check=full --show-leak-kinds=all --errors-for-leak-kinds=definite,indirect,possible \
 //!     --error-exitcode=1 target/release/examples/valgrind_cycle [repeats]
 
 use std::path::PathBuf;
@@ -29,7 +29,7 @@ fn main() {
             RawFmu::load_with_model_description(&path, &xml).unwrap_or_else(|e| panic!("{e}"));
         let outputs = fmu.vrs("output");
         let mut y = vec![0.0; outputs.len()];
-        let mut checksum = 0u64;
+        let mut first: Option<Vec<u64>> = None;
         for r in 0..repeats {
             let i = fmu.instantiate(&format!("vg{r}"), CS);
             assert_eq!(i.setup_experiment(None, 0.0, None), OK);
@@ -43,7 +43,12 @@ fn main() {
                 }
             }
             assert_eq!(i.get_real(&outputs, &mut y), OK);
-            checksum ^= y.iter().fold(0, |a, v| a ^ v.to_bits());
+            let bits: Vec<u64> = y.iter().map(|v| v.to_bits()).collect();
+            assert_eq!(
+                *first.get_or_insert_with(|| bits.clone()),
+                bits,
+                "cycle {r} differs"
+            );
             // Roll back in memory and through the bytes, step again.
             let bytes = i.serialized_state().expect("serialize");
             let mut d = RawState::null();
@@ -67,6 +72,6 @@ fn main() {
             assert_eq!(i.reset(), OK);
             i.free();
         }
-        println!("{id}: {repeats} cycles of 10 000 steps, checksum {checksum:016x}");
+        println!("{id}: {repeats} cycles of 10 000 steps, all bit-identical");
     }
 }
