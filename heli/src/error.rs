@@ -20,6 +20,8 @@ pub enum HeliError {
     AllocationSingular { det: f64 },
     /// A state or input that is not finite.
     NonFinite { what: &'static str },
+    /// One step would need more than `integrator::MAX_SUBSTEPS` substeps.
+    StepTooLong { h: f64, solver_step: f64 },
 }
 
 impl HeliError {
@@ -54,6 +56,12 @@ impl fmt::Display for HeliError {
                 write!(f, "allocation (38) impossible: det(tau_A) = {det}")
             }
             HeliError::NonFinite { what } => write!(f, "{what} is not finite"),
+            HeliError::StepTooLong { h, solver_step } => write!(
+                f,
+                "a step of {h} s needs more than {:e} RK4 substeps of at most solver_step = {solver_step} s: \
+                 use shorter communication steps or a larger solver_step",
+                crate::integrator::MAX_SUBSTEPS
+            ),
         }
     }
 }

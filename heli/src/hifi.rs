@@ -615,6 +615,7 @@ impl Sensors {
 }
 
 #[cfg(test)]
+#[allow(clippy::field_reassign_with_default)]
 mod tests {
     use super::*;
     use crate::plant::Plant;

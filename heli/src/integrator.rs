@@ -2,6 +2,8 @@
 
 use nalgebra::SVector;
 
+use crate::error::HeliError;
+
 /// One classical RK4 step of `ẋ = f(t, x)` from `(t, x)` over `h`.
 pub fn rk4_step<const N: usize, E>(
     t: f64,
@@ -38,7 +40,7 @@ pub fn time_eps(t: f64) -> f64 {
 /// A system that advances in RK4 substeps and has time events (the mass drop,
 /// the reference switch) at which a discrete state changes.
 pub trait Stepper {
-    type Error;
+    type Error: From<HeliError>;
     /// One RK4 substep from `t` over `dt`, inputs held.
     fn substep(&mut self, t: f64, dt: f64) -> Result<(), Self::Error>;
     /// The next pending time event, if any.
@@ -47,12 +49,25 @@ pub trait Stepper {
     fn handle_events(&mut self, t: f64);
 }
 
+/// The most RK4 substeps one step may take (about seconds of work).
+pub const MAX_SUBSTEPS: f64 = 1e7;
+
 /// Advance `system` from `t` to `t + h` in equal substeps of at most
 /// `max_step`, ending a segment exactly at each time event inside the step so
 /// no substep straddles a discontinuity; events at the end of the step are
 /// applied before returning (so outputs at `t + h` are post-event, as in Model
 /// Exchange after the event iteration).
 pub fn advance<S: Stepper>(system: &mut S, t: f64, h: f64, max_step: f64) -> Result<(), S::Error> {
+    // A step that needs an absurd number of substeps is an error, not a hang.
+    let substeps = h / max_step;
+    let feasible = substeps <= MAX_SUBSTEPS; // false for NaN too
+    if !feasible {
+        return Err(HeliError::StepTooLong {
+            h,
+            solver_step: max_step,
+        }
+        .into());
+    }
     let t_end = t + h;
     let mut t_cur = t;
     loop {
@@ -105,8 +120,8 @@ mod tests {
     }
 
     impl Stepper for Counter {
-        type Error = ();
-        fn substep(&mut self, t: f64, dt: f64) -> Result<(), ()> {
+        type Error = HeliError;
+        fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
             self.steps.push((t, dt));
             Ok(())
         }
@@ -154,5 +169,16 @@ mod tests {
         advance(&mut c, 29.999, 30.0 - 29.999, 0.001).unwrap();
         assert_eq!(c.steps.len(), 1);
         assert_eq!(c.fired.len(), 1);
+        // A step of 1e300 s (or a tiny max_step) is refused at once.
+        for (h, max_step) in [(1e300, 1e-3), (1.0, 1e-300), (1e5, 1e-3)] {
+            let mut c = Counter {
+                steps: vec![],
+                event: None,
+                fired: vec![],
+            };
+            let err = advance(&mut c, 0.0, h, max_step).unwrap_err();
+            assert!(matches!(err, HeliError::StepTooLong { .. }), "{err}");
+            assert!(c.steps.is_empty());
+        }
     }
 }
