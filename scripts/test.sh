@@ -12,6 +12,14 @@ cargo build --release -p heli
 cargo test --workspace
 .venv/bin/python -m pytest -q runner/tests
 .venv/bin/python -m pytest -q tests/python
+# A bounded fuzz pass over both FMUs' C ABI (cargo-fuzz/libFuzzer on the
+# stable toolchain; new inputs go to /tmp, the checked-in corpus is read only).
+command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
+(cd fuzz && for t in controller plant; do
+  mkdir -p "/tmp/heli-fuzz-$t"
+  RUSTC_BOOTSTRAP=1 cargo fuzz run "$t" "/tmp/heli-fuzz-$t" "corpus/$t" -- \
+    -runs=20000 -max_len=4096 -timeout=10
+done)
 # Benchmarks in quick mode so they never rot (figures, no timing assertions).
 BENCH_QUICK=1 cargo bench -p heli-benches
 .venv/bin/python benches/fmpy_closed_loop.py --runs 1 --stop-time 5
