@@ -17,10 +17,41 @@ pub const fn is_sorted(vars: &[Variable]) -> bool {
     true
 }
 
-/// The table row of `vr`; no allocation.
+/// Value references below this are found through a direct index.
+pub const DIRECT_INDEX_SIZE: usize = 1024;
+const NO_ROW: u16 = u16::MAX;
+
+/// `index[vr]` = the table row of `vr` (or `NO_ROW`), for `vr` below
+/// [`DIRECT_INDEX_SIZE`]; built at compile time.
+const fn direct_index(vars: &[Variable]) -> [u16; DIRECT_INDEX_SIZE] {
+    let mut index = [NO_ROW; DIRECT_INDEX_SIZE];
+    let mut i = 0;
+    while i < vars.len() && i < NO_ROW as usize {
+        let vr = vars[i].value_reference as usize;
+        if vr < DIRECT_INDEX_SIZE {
+            index[vr] = i as u16;
+        }
+        i += 1;
+    }
+    index
+}
+
+struct DirectIndex<M>(std::marker::PhantomData<M>);
+
+impl<M: Model> DirectIndex<M> {
+    const INDEX: [u16; DIRECT_INDEX_SIZE] = direct_index(M::INFO.variables);
+}
+
+/// The table row of `vr`; no allocation. One array look-up on the hot path
+/// (get/set), a search for value references beyond the direct index.
 #[inline]
 pub fn find<M: Model>(vr: ValueReference) -> Option<&'static Variable> {
     let vars: &'static [Variable] = M::INFO.variables;
+    if (vr as usize) < DIRECT_INDEX_SIZE {
+        let index: &'static [u16; DIRECT_INDEX_SIZE] = &DirectIndex::<M>::INDEX;
+        let row = index[vr as usize];
+        return (row != NO_ROW).then(|| &vars[row as usize]);
+    }
     if const { is_sorted(M::INFO.variables) } {
         vars.binary_search_by_key(&vr, |v| v.value_reference)
             .ok()

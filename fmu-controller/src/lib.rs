@@ -239,17 +239,17 @@ impl ControllerModel {
         Ok(())
     }
 
-    fn outputs(&mut self) -> Result<ControlOutput, ModelError> {
-        if let Some(out) = self.outputs {
-            return Ok(out);
+    /// The outputs at the current time and inputs, computed on first use.
+    fn outputs(&mut self) -> Result<&ControlOutput, ModelError> {
+        if self.outputs.is_none() {
+            self.sync_params()?;
+            let out = self
+                .controller
+                .evaluate(self.time, &self.meas, &self.external)
+                .map_err(ModelError::from_display)?;
+            self.outputs = Some(out);
         }
-        self.sync_params()?;
-        let out = self
-            .controller
-            .evaluate(self.time, &self.meas, &self.external)
-            .map_err(ModelError::from_display)?;
-        self.outputs = Some(out);
-        Ok(out)
+        Ok(self.outputs.as_ref().expect("just computed"))
     }
 
     fn effective_state(&self) -> ControllerState {
@@ -293,8 +293,13 @@ impl Model for ControllerModel {
         if let Some(v) = slot(&mut self.params, &mut self.meas, &mut self.external, vr) {
             return Ok(*v);
         }
-        let out = self.outputs()?;
         let k = |base: ValueReference| (vr - base) as usize;
+        match vr {
+            230..=232 => return Ok(self.effective_state().x1[k(230)]),
+            233..=235 => return Ok(self.effective_state().x2[k(233)]),
+            _ => {}
+        }
+        let out = self.outputs()?;
         Ok(match vr {
             200 => out.t_m,
             201 => out.t_t,
@@ -307,8 +312,6 @@ impl Model for ControllerModel {
             214..=216 => out.sigma_hat[k(214)],
             217..=219 => out.zeta_hat[k(217)],
             220..=222 => out.u[k(220)],
-            230..=232 => self.effective_state().x1[k(230)],
-            233..=235 => self.effective_state().x2[k(233)],
             300..=311 => out.state_rate.to_vector()[k(300)],
             _ => return Err(Self::unknown(vr)),
         })
