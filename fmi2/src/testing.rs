@@ -39,3 +39,70 @@ pub fn assert_starts_are_model_defaults<M: Model>() {
         );
     }
 }
+
+/// No heap allocation on the doStep/get/set path of a linked FMU (and none on
+/// fmi2GetDerivatives/SetContinuousStates/GetFMUstate into an existing
+/// state). The test binary must install [`alloc::CountingAlloc`] as its
+/// global allocator; link one FMU crate per test binary, they all export the
+/// same C symbols.
+pub fn assert_hot_path_does_not_allocate(fmu: crate::master::raw::RawFmu) {
+    use crate::master::raw::{RawState, CS, ME, OK};
+    use alloc::allocations;
+    // The counter sees allocations at all.
+    let a0 = allocations();
+    drop(std::hint::black_box(vec![1u8; 64]));
+    assert_eq!(allocations(), a0 + 1);
+
+    let inputs = fmu.vrs("input");
+    let outputs = fmu.vrs("output");
+    let u: Vec<f64> = inputs.iter().map(|&v| fmu.start(v).unwrap()).collect();
+    let mut y = vec![0.0; outputs.len()];
+
+    let cs = fmu.instantiate("noalloc", CS);
+    assert_eq!(cs.setup_experiment(None, 0.0, None), OK);
+    assert_eq!(cs.enter_initialization_mode(), OK);
+    assert_eq!(cs.exit_initialization_mode(), OK);
+    let mut s = RawState::null();
+    assert_eq!(cs.get_fmu_state(Some(&mut s)), OK);
+    // Warm up (lazy statics, first-call paths).
+    for k in 0..10 {
+        assert_eq!(cs.set_real(&inputs, &u), OK);
+        assert_eq!(cs.do_step(k as f64 * 1e-3, 1e-3), OK);
+        assert_eq!(cs.get_real(&outputs, &mut y), OK);
+    }
+    let before = allocations();
+    for k in 10..2010 {
+        assert_eq!(cs.set_real(&inputs, &u), OK);
+        assert_eq!(cs.do_step(k as f64 * 1e-3, 1e-3), OK);
+        assert_eq!(cs.get_real(&outputs, &mut y), OK);
+        if k % 100 == 0 {
+            assert_eq!(cs.get_fmu_state(Some(&mut s)), OK);
+        }
+    }
+    let n = allocations() - before;
+    assert_eq!(n, 0, "{n} heap allocations in 2000 Co-Simulation steps");
+    assert_eq!(cs.free_fmu_state(Some(&mut s)), OK);
+
+    let me = fmu.instantiate("noalloc-me", ME);
+    assert_eq!(me.setup_experiment(None, 0.0, None), OK);
+    assert_eq!(me.enter_initialization_mode(), OK);
+    assert_eq!(me.exit_initialization_mode(), OK);
+    assert_eq!(me.enter_continuous_time_mode(), OK);
+    let nx = fmu.n_states;
+    let (mut x, mut dx) = (vec![0.0; nx], vec![0.0; nx]);
+    assert_eq!(me.get_derivatives(Some(&mut dx), nx), OK);
+    let before = allocations();
+    for k in 1..1000 {
+        assert_eq!(me.get_continuous_states(Some(&mut x), nx), OK);
+        assert_eq!(me.get_derivatives(Some(&mut dx), nx), OK);
+        for (xi, di) in x.iter_mut().zip(&dx) {
+            *xi += 1e-4 * di;
+        }
+        assert_eq!(me.set_time(k as f64 * 1e-4), OK);
+        assert_eq!(me.set_continuous_states(Some(&x), nx), OK);
+        assert_eq!(me.set_real(&inputs, &u), OK);
+        assert_eq!(me.get_real(&outputs, &mut y), OK);
+    }
+    let n = allocations() - before;
+    assert_eq!(n, 0, "{n} heap allocations in 1000 Model Exchange steps");
+}

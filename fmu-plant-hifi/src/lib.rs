@@ -117,7 +117,7 @@ pub const HELI_PLANT_ROWS: usize = COMMON.len();
 
 /// The hi-fi plant instance data: parameters, held inputs, the core plant and
 /// the sensors.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Debug, Serialize, Deserialize)]
 pub struct PlantHiFiModel {
     params: HiFiParams,
     sensor_params: SensorParams,
@@ -130,6 +130,34 @@ pub struct PlantHiFiModel {
     /// Co-Simulation has stepped: outputs are the sensors' (noise, latency).
     /// Model Exchange never steps, so its outputs are the true states.
     stepped: bool,
+}
+
+impl Clone for PlantHiFiModel {
+    fn clone(&self) -> Self {
+        PlantHiFiModel {
+            params: self.params,
+            sensor_params: self.sensor_params,
+            inputs: self.inputs,
+            plant: self.plant.clone(),
+            sensors: self.sensors.clone(),
+            time: self.time,
+            initialized: self.initialized,
+            stepped: self.stepped,
+        }
+    }
+
+    /// Field by field, so the sensors' history buffer is reused: saving an
+    /// FMU state into an existing one does not allocate.
+    fn clone_from(&mut self, source: &Self) {
+        self.params = source.params;
+        self.sensor_params = source.sensor_params;
+        self.inputs = source.inputs;
+        self.plant.clone_from(&source.plant);
+        self.sensors.clone_from(&source.sensors);
+        self.time = source.time;
+        self.initialized = source.initialized;
+        self.stepped = source.stepped;
+    }
 }
 
 impl PlantHiFiModel {

@@ -560,7 +560,7 @@ impl SensorParams {
 /// What the controller sees: the true body state delayed by `latency` (the
 /// newest sample taken at a communication point at least `latency` ago) with
 /// fresh noise drawn at each communication point.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct Sensors {
     pub params: SensorParams,
     /// (time, true state) samples, oldest first
@@ -568,6 +568,26 @@ pub struct Sensors {
     rng: Rng,
     /// the measurement at the last communication point
     pub measured: PlantState,
+}
+
+impl Clone for Sensors {
+    fn clone(&self) -> Self {
+        Sensors {
+            params: self.params,
+            history: self.history.clone(),
+            rng: self.rng,
+            measured: self.measured,
+        }
+    }
+
+    /// Reuses the history's buffer: saving an FMU state into an existing one
+    /// does not allocate.
+    fn clone_from(&mut self, source: &Self) {
+        self.params = source.params;
+        self.history.clone_from(&source.history);
+        self.rng = source.rng;
+        self.measured = source.measured;
+    }
 }
 
 impl Sensors {
