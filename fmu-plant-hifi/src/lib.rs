@@ -370,10 +370,10 @@ impl Model for PlantHiFiModel {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
-        let mut next = self.plant.clone();
-        next.do_step(t, h, &self.inputs)
+        // A failed step leaves the plant as it was (the core's contract).
+        self.plant
+            .do_step(t, h, &self.inputs)
             .map_err(ModelError::from_display)?;
-        self.plant = next;
         self.sensors.sample(t + h, &self.plant.state.body);
         self.stepped = true;
         self.time = t + h;

@@ -438,7 +438,17 @@ impl HiFiPlant {
 
     /// Co-Simulation step: RK4 substeps of at most `solver_step`, split at the
     /// mass drop and the gust samples, R re-orthonormalised after each.
+    /// On error the plant is left as it was before the call.
     pub fn do_step(&mut self, t: f64, h: f64, inputs: &HiFiInputs) -> Result<(), HeliError> {
+        let before = (self.state, self.mass_dropped, self.gust);
+        let result = self.advance(t, h, inputs);
+        if result.is_err() {
+            (self.state, self.mass_dropped, self.gust) = before;
+        }
+        result
+    }
+
+    fn advance(&mut self, t: f64, h: f64, inputs: &HiFiInputs) -> Result<(), HeliError> {
         let max_step = self.params.plant.solver_step;
         integrator::advance(
             &mut HiFiStepper {
