@@ -10,6 +10,7 @@ use crate::error::HeliError;
 use crate::integrator::{self, time_eps, Stepper};
 use crate::params::{ControllerParams, Gains, ReferenceKind, Rotor};
 use crate::so3::{hat, vee};
+use crate::tanh::tanh;
 use crate::trajectory::{self, RefPoint, LIFT_END};
 
 /// The measured plant state the controller feeds back.
@@ -63,11 +64,11 @@ pub fn position_loop(
 ) -> PositionLoop {
     let p_e = p - reference.p;
     let v_e = v - reference.v;
-    let mu1 = (gains.k_p * p_e + gains.l_p * v_e).map(f64::tanh);
-    let mu2 = (gains.l_p * v_e).map(f64::tanh);
+    let mu1 = (gains.k_p * p_e + gains.l_p * v_e).map(tanh);
+    let mu2 = (gains.l_p * v_e).map(tanh);
     let vartheta_f =
         gains.alpha_p * gains.l_p * mu1 + gains.beta_p * gains.l_p * mu2 + gains.k_p * v_e;
-    let tanh_vartheta_f = (vartheta_f / gains.eps_f).map(f64::tanh);
+    let tanh_vartheta_f = (vartheta_f / gains.eps_f).map(tanh);
     let robust = tanh_vartheta_f.component_mul(sigma_hat);
     let u = g * Vector3::z() + reference.a - gains.alpha_p * mu1 - gains.beta_p * mu2 - robust;
     PositionLoop {
@@ -387,7 +388,7 @@ pub fn attitude_loop(a: &AttitudeLoopInput<'_>) -> Vector3<f64> {
 
 /// Tanh(ω̃/ε_τ) of (28) and (29).
 pub fn tanh_omega_tilde(gains: &Gains, omega_tilde: &Vector3<f64>) -> Vector3<f64> {
-    (omega_tilde / gains.eps_tau).map(f64::tanh)
+    (omega_tilde / gains.eps_tau).map(tanh)
 }
 
 /// Adaptive law (29): ς̂̇_i = γ_τ1 [tanh(ω̃_i/ε_τ) ω̃_i - γ_τ2 ς̂_i], with
@@ -1083,7 +1084,7 @@ mod tests {
         let gains = Gains::default();
         let theta = Vector3::new(1.0, -1.0, 0.5);
         let at_bound = Vector3::new(2.0, -2.0, 1.0);
-        let tanh_theta = (theta / gains.eps_f).map(f64::tanh);
+        let tanh_theta = (theta / gains.eps_f).map(tanh);
         let rate = sigma_hat_rate(&gains, &theta, &tanh_theta, &at_bound);
         assert_eq!(rate.x, 0.0);
         // tanh(x) x >= 0: the law only grows σ̂; at -κ it may move inward.

@@ -11,6 +11,7 @@ pub mod params;
 pub mod plant;
 pub mod sim;
 pub mod so3;
+pub mod tanh;
 pub mod trajectory;
 
 pub use controller::{ControlOutput, Controller, ControllerState, Measurement};

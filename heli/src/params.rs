@@ -98,13 +98,20 @@ impl Rotor {
 
     /// Main-rotor anti-torque τ_m = C_m |T_m|^1.5 + D_m (7).
     pub fn tau_m(&self, t_m: f64) -> f64 {
-        self.c_m * t_m.abs().powf(1.5) + self.d_m
+        self.c_m * pow_1_5(t_m.abs()) + self.d_m
     }
 
     /// Tail-rotor anti-torque τ_t = C_t |T_t|^1.5 + D_t (7).
     pub fn tau_t(&self, t_t: f64) -> f64 {
-        self.c_t * t_t.abs().powf(1.5) + self.d_t
+        self.c_t * pow_1_5(t_t.abs()) + self.d_t
     }
+}
+
+/// a^1.5 for a ≥ 0 as a √a: within 1 ulp like libm's pow, at a fifth of its
+/// cost (pow was 3 % of the closed loop's time).
+#[inline]
+fn pow_1_5(a: f64) -> f64 {
+    a * a.sqrt()
 }
 
 /// Everything the plant needs.
@@ -341,6 +348,19 @@ mod tests {
         let t_m = p.body.m * p.body.g;
         assert!((t_m - 80.442).abs() < 1e-9);
         assert!((p.rotor.tau_m(t_m) / p.rotor.l_t - 6.921).abs() < 5e-4);
+    }
+
+    #[test]
+    fn pow_1_5_is_within_one_ulp_of_pow() {
+        let mut a = 1e-6;
+        while a < 1e6 {
+            let (fast, libm) = (pow_1_5(a), a.powf(1.5));
+            let ulp = f64::from_bits(libm.to_bits() + 1) - libm;
+            assert!((fast - libm).abs() <= ulp, "{a}: {fast} vs {libm}");
+            a *= 1.0 + 1e-4;
+        }
+        assert_eq!(pow_1_5(0.0), 0.0);
+        assert_eq!(pow_1_5(4.0), 8.0);
     }
 
     #[test]

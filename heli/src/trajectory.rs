@@ -27,7 +27,8 @@ pub fn paper_reference(t: f64, figure_eight: bool) -> RefPoint {
         let w = 2.0 * PI / 23.0;
         let s = t - LIFT_END;
         let (sw, cw) = (w * s).sin_cos();
-        let (s2w, c2w) = (2.0 * w * s).sin_cos();
+        // Double angle from the single one: one sin_cos per evaluation.
+        let (s2w, c2w) = (2.0 * sw * cw, (cw - sw) * (cw + sw));
         (
             Vector3::new(20.0 * (1.0 - cw), 20.0 * w * sw, 20.0 * w * w * cw),
             Vector3::new(10.0 * s2w, 20.0 * w * c2w, -40.0 * w * w * s2w),
