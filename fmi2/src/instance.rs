@@ -7,9 +7,7 @@ use fmi_sys::fmi2 as sys;
 use serde::{Deserialize, Serialize};
 
 use crate::logging::{Category, Logger};
-use crate::model::{
-    Causality, Initial, Model, ModelError, ValueReference, VarType, Variability, Variable,
-};
+use crate::model::{Causality, Model, ModelError, ValueReference, VarType, Variable};
 use crate::table;
 
 /// An FMI status code.
@@ -301,104 +299,84 @@ impl<M: Model> Instance<M> {
     // ---- get/set ----------------------------------------------------------
 
     /// The table row of `vr` if it has type `ty`, else log and `Err(ERROR)`.
-    fn var(
+    #[inline]
+    fn var(&self, function: &str, vr: ValueReference, ty: VarType) -> Result<table::Row, Status> {
+        match table::lookup::<M>(vr) {
+            Some(row) if row.var.var_type == ty => Ok(row),
+            found => Err(self.wrong_reference(function, vr, ty, found)),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn wrong_reference(
         &self,
         function: &str,
         vr: ValueReference,
         ty: VarType,
-    ) -> Result<&'static Variable, Status> {
-        match table::find::<M>(vr) {
-            Some(v) if v.var_type == ty => Ok(v),
-            Some(v) => Err(self.error(format_args!(
+        found: Option<table::Row>,
+    ) -> Status {
+        match found {
+            Some(row) => self.error(format_args!(
                 "{function}: value reference {vr} ('{}') is a {:?} variable, not {ty:?}",
-                v.name, v.var_type
-            ))),
-            None => Err(self.error(format_args!("{function}: unknown value reference {vr}"))),
+                row.var.name, row.var.var_type
+            )),
+            None => self.error(format_args!("{function}: unknown value reference {vr}")),
         }
     }
 
-    /// Whether `v` may be set in the current state (FMI 2.0 sections 3.2.3
-    /// and 4.2.4); the reason if not.
-    fn settable(&self, v: &Variable) -> Result<(), &'static str> {
-        use Causality as C;
-        if v.variability == Variability::Constant {
-            return Err("is a constant and cannot be set");
-        }
-        match self.state {
-            // Instantiated: initial exact or approx (and inputs);
-            // InitializationMode: initial exact, or inputs.
-            State::Instantiated | State::InitializationMode => {
-                let ini = table::effective_initial(v);
-                let ok = match v.causality {
-                    C::Input => true,
-                    C::Independent => false,
-                    _ if self.state == State::Instantiated => {
-                        matches!(ini, Some(Initial::Exact | Initial::Approx))
-                    }
-                    _ => ini == Some(Initial::Exact),
-                };
-                match (ok, v.causality) {
-                    (true, _) => Ok(()),
-                    (false, C::CalculatedParameter) => {
-                        Err("is a calculated parameter and cannot be set")
-                    }
-                    (false, C::Independent) => Err("is the independent variable and cannot be set"),
-                    (false, _) if ini == Some(Initial::Approx) => Err(
-                        "has initial=approx and can only be set before fmi2EnterInitializationMode",
-                    ),
-                    (false, C::Output) => Err("is a calculated output and cannot be set"),
-                    (false, _) => Err("is calculated and cannot be set"),
-                }
-            }
-            State::StepComplete | State::EventMode => match (v.causality, v.variability) {
-                (C::Input, _) | (C::Parameter, Variability::Tunable) => Ok(()),
-                (C::Parameter, _) => Err("is fixed and cannot be set after initialization"),
-                (C::CalculatedParameter, _) => Err("is a calculated parameter and cannot be set"),
-                (C::Output, _) => Err("is an output and cannot be set"),
-                _ => Err("cannot be set after initialization"),
-            },
-            State::ContinuousTimeMode => match (v.causality, v.variability) {
-                (C::Input, Variability::Continuous) => Ok(()),
-                (C::Input, _) => Err("is a discrete input and can only be set in EventMode"),
-                (C::Parameter, Variability::Tunable) => {
-                    Err("is a tunable parameter and can only be set in EventMode")
-                }
-                (C::Parameter, _) => Err("is fixed and cannot be set after initialization"),
-                (C::Output, _) => Err("is an output and cannot be set"),
-                _ => Err("cannot be set in ContinuousTimeMode"),
-            },
-            State::Terminated | State::Error => Err("cannot be set in this state"),
+    /// Common validation of one element to set: settable in this state (one
+    /// bit of the table's precomputed mask), finite, within [min, max].
+    #[inline]
+    fn check_set(&self, function: &str, row: table::Row, value: f64) -> Result<(), Status> {
+        let v = row.var;
+        let in_range = value.is_finite()
+            && !v.min.is_some_and(|lo| value < lo)
+            && !v.max.is_some_and(|hi| value > hi);
+        if row.settable_in & self.state.bit() != 0 && in_range {
+            Ok(())
+        } else {
+            Err(self.rejected_set(function, v, value))
         }
     }
 
-    /// Common validation of one element to set.
-    fn check_set(&self, function: &str, v: &Variable, value: f64) -> Result<(), Status> {
-        if let Err(why) = self.settable(v) {
-            return Err(self.error(format_args!(
+    #[cold]
+    #[inline(never)]
+    fn rejected_set(&self, function: &str, v: &Variable, value: f64) -> Status {
+        if let Err(why) = table::settable(v, self.state) {
+            return self.error(format_args!(
                 "{function}: '{}' (vr {}) {why} (state {})",
                 v.name, v.value_reference, self.state
-            )));
+            ));
         }
         if !value.is_finite() {
-            return Err(self.error(format_args!(
+            return self.error(format_args!(
                 "{function}: value {value} for '{}' (vr {}) is not finite",
                 v.name, v.value_reference
-            )));
+            ));
         }
-        if v.min.is_some_and(|lo| value < lo) || v.max.is_some_and(|hi| value > hi) {
-            return Err(self.error(format_args!(
-                "{function}: value {value} for '{}' (vr {}) is outside [{}, {}]",
-                v.name,
-                v.value_reference,
-                v.min.unwrap_or(f64::NEG_INFINITY),
-                v.max.unwrap_or(f64::INFINITY)
-            )));
-        }
-        Ok(())
+        self.error(format_args!(
+            "{function}: value {value} for '{}' (vr {}) is outside [{}, {}]",
+            v.name,
+            v.value_reference,
+            v.min.unwrap_or(f64::NEG_INFINITY),
+            v.max.unwrap_or(f64::INFINITY)
+        ))
     }
 
+    #[cold]
+    #[inline(never)]
     fn model_error(&self, function: &str, e: &ModelError) -> Status {
         self.error(format_args!("{function}: {e}"))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn non_finite_output(&self, v: &Variable, x: f64) -> Status {
+        self.error(format_args!(
+            "fmi2GetReal: '{}' (vr {}) evaluated to the non-finite value {x}",
+            v.name, v.value_reference
+        ))
     }
 
     /// fmi2GetReal. On an error the elements before the offending one are
@@ -407,18 +385,13 @@ impl<M: Model> Instance<M> {
     pub fn get_real(&mut self, vrs: &[ValueReference], values: &mut [f64]) -> Status {
         const F: &str = "fmi2GetReal";
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let v = match self.var(F, vr, VarType::Real) {
-                Ok(v) => v,
+            let row = match self.var(F, vr, VarType::Real) {
+                Ok(row) => row,
                 Err(s) => return s,
             };
             match self.model.get_real(vr) {
                 Ok(x) if x.is_finite() => *out = x,
-                Ok(x) => {
-                    return self.error(format_args!(
-                        "{F}: '{}' (vr {vr}) evaluated to the non-finite value {x}",
-                        v.name
-                    ))
-                }
+                Ok(x) => return self.non_finite_output(row.var, x),
                 Err(e) => return self.model_error(F, &e),
             }
         }
@@ -451,8 +424,10 @@ impl<M: Model> Instance<M> {
             if let Err(s) = self.check_set(F, v, x) {
                 return s;
             }
-            if let Err(e) = self.model.check_real(vr, x) {
-                return self.model_error(F, &e);
+            if v.var.causality != Causality::Input {
+                if let Err(e) = self.model.check_real(vr, x) {
+                    return self.model_error(F, &e);
+                }
             }
         }
         for (&vr, &x) in vrs.iter().zip(values) {
@@ -473,8 +448,10 @@ impl<M: Model> Instance<M> {
             if let Err(s) = self.check_set(F, v, x as f64) {
                 return s;
             }
-            if let Err(e) = self.model.check_integer(vr, x) {
-                return self.model_error(F, &e);
+            if v.var.causality != Causality::Input {
+                if let Err(e) = self.model.check_integer(vr, x) {
+                    return self.model_error(F, &e);
+                }
             }
         }
         for (&vr, &x) in vrs.iter().zip(values) {

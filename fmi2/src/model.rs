@@ -170,13 +170,17 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
     /// and infinite values and variables whose causality/variability forbid the
     /// write in the current state.
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError>;
-    /// Check a value before any of an array is written, so a rejected
-    /// fmi2SetReal changes nothing (e.g. `m <= 0`). Default: accept.
+    /// Check a parameter value before any of an array is written, so a
+    /// rejected fmi2SetReal changes nothing (e.g. `m <= 0`). Called for every
+    /// variable except inputs: an input is checked by the layer alone
+    /// (finite, within the table's min/max), which keeps the per-step input
+    /// writes cheap. Default: accept.
     fn check_real(&self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
         let _ = (vr, value);
         Ok(())
     }
-    /// Like [`Model::check_real`] for Integer variables. Default: accept.
+    /// Like [`Model::check_real`] for Integer variables (not called for
+    /// inputs either). Default: accept.
     fn check_integer(&self, vr: ValueReference, value: i32) -> Result<(), ModelError> {
         let _ = (vr, value);
         Ok(())

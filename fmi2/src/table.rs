@@ -1,6 +1,7 @@
 //! Queries over a model's variable table: look-up by value reference, the
 //! standard's default `initial`, table validation, and the interface hash.
 
+use crate::instance::State;
 use crate::model::{Causality, Initial, Model, ValueReference, VarType, Variability, Variable};
 use crate::units;
 
@@ -21,15 +22,30 @@ pub const fn is_sorted(vars: &[Variable]) -> bool {
 pub const DIRECT_INDEX_SIZE: usize = 1024;
 const NO_ROW: u16 = u16::MAX;
 
-/// `index[vr]` = the table row of `vr` (or `NO_ROW`), for `vr` below
-/// [`DIRECT_INDEX_SIZE`]; built at compile time.
-const fn direct_index(vars: &[Variable]) -> [u16; DIRECT_INDEX_SIZE] {
-    let mut index = [NO_ROW; DIRECT_INDEX_SIZE];
+/// One slot of the direct index: the table row of a value reference and the
+/// states in which it may be set.
+#[derive(Clone, Copy)]
+struct IndexEntry {
+    row: u16,
+    settable_in: u8,
+}
+
+/// `index[vr]` = the table row of `vr` (or `NO_ROW`) and its
+/// [`settable_states`], for `vr` below [`DIRECT_INDEX_SIZE`]; built at
+/// compile time.
+const fn direct_index(vars: &[Variable]) -> [IndexEntry; DIRECT_INDEX_SIZE] {
+    let mut index = [IndexEntry {
+        row: NO_ROW,
+        settable_in: 0,
+    }; DIRECT_INDEX_SIZE];
     let mut i = 0;
     while i < vars.len() && i < NO_ROW as usize {
         let vr = vars[i].value_reference as usize;
         if vr < DIRECT_INDEX_SIZE {
-            index[vr] = i as u16;
+            index[vr] = IndexEntry {
+                row: i as u16,
+                settable_in: settable_states(&vars[i]),
+            };
         }
         i += 1;
     }
@@ -39,32 +55,134 @@ const fn direct_index(vars: &[Variable]) -> [u16; DIRECT_INDEX_SIZE] {
 struct DirectIndex<M>(std::marker::PhantomData<M>);
 
 impl<M: Model> DirectIndex<M> {
-    const INDEX: [u16; DIRECT_INDEX_SIZE] = direct_index(M::INFO.variables);
+    const INDEX: [IndexEntry; DIRECT_INDEX_SIZE] = direct_index(M::INFO.variables);
 }
 
-/// The table row of `vr`; no allocation. One array look-up on the hot path
-/// (get/set), a search for value references beyond the direct index.
+/// A variable found by value reference.
+#[derive(Clone, Copy, Debug)]
+pub struct Row {
+    pub var: &'static Variable,
+    /// Bit mask ([`State::bit`]) of the states in which it may be set.
+    pub settable_in: u8,
+}
+
+/// The table row of `vr` with its settable states; no allocation. One array
+/// look-up on the hot path (get/set), a search for value references beyond
+/// the direct index.
 #[inline]
-pub fn find<M: Model>(vr: ValueReference) -> Option<&'static Variable> {
+pub fn lookup<M: Model>(vr: ValueReference) -> Option<Row> {
     let vars: &'static [Variable] = M::INFO.variables;
     if (vr as usize) < DIRECT_INDEX_SIZE {
-        let index: &'static [u16; DIRECT_INDEX_SIZE] = &DirectIndex::<M>::INDEX;
-        let row = index[vr as usize];
-        return (row != NO_ROW).then(|| &vars[row as usize]);
+        let index: &'static [IndexEntry; DIRECT_INDEX_SIZE] = &DirectIndex::<M>::INDEX;
+        let entry = index[vr as usize];
+        return (entry.row != NO_ROW).then(|| Row {
+            var: &vars[entry.row as usize],
+            settable_in: entry.settable_in,
+        });
     }
-    if const { is_sorted(M::INFO.variables) } {
+    let var = if const { is_sorted(M::INFO.variables) } {
         vars.binary_search_by_key(&vr, |v| v.value_reference)
             .ok()
             .map(|i| &vars[i])
     } else {
         vars.iter().find(|v| v.value_reference == vr)
+    }?;
+    Some(Row {
+        var,
+        settable_in: settable_states(var),
+    })
+}
+
+/// The table row of `vr`.
+#[inline]
+pub fn find<M: Model>(vr: ValueReference) -> Option<&'static Variable> {
+    lookup::<M>(vr).map(|row| row.var)
+}
+
+/// Whether `v` may be set in `state` (FMI 2.0 sections 3.2.3 and 4.2.4);
+/// the reason if not.
+pub const fn settable(v: &Variable, state: State) -> Result<(), &'static str> {
+    use Causality as C;
+    use Variability as V;
+    if matches!(v.variability, V::Constant) {
+        return Err("is a constant and cannot be set");
     }
+    match state {
+        // Instantiated: initial exact or approx (and inputs);
+        // InitializationMode: initial exact, or inputs.
+        State::Instantiated | State::InitializationMode => {
+            let ini = effective_initial(v);
+            let ok = match v.causality {
+                C::Input => true,
+                C::Independent => false,
+                _ if matches!(state, State::Instantiated) => {
+                    matches!(ini, Some(Initial::Exact | Initial::Approx))
+                }
+                _ => matches!(ini, Some(Initial::Exact)),
+            };
+            match (ok, v.causality) {
+                (true, _) => Ok(()),
+                (false, C::CalculatedParameter) => {
+                    Err("is a calculated parameter and cannot be set")
+                }
+                (false, C::Independent) => Err("is the independent variable and cannot be set"),
+                (false, _) if matches!(ini, Some(Initial::Approx)) => {
+                    Err("has initial=approx and can only be set before fmi2EnterInitializationMode")
+                }
+                (false, C::Output) => Err("is a calculated output and cannot be set"),
+                (false, _) => Err("is calculated and cannot be set"),
+            }
+        }
+        State::StepComplete | State::EventMode => match (v.causality, v.variability) {
+            (C::Input, _) | (C::Parameter, V::Tunable) => Ok(()),
+            (C::Parameter, _) => Err("is fixed and cannot be set after initialization"),
+            (C::CalculatedParameter, _) => Err("is a calculated parameter and cannot be set"),
+            (C::Output, _) => Err("is an output and cannot be set"),
+            _ => Err("cannot be set after initialization"),
+        },
+        State::ContinuousTimeMode => match (v.causality, v.variability) {
+            (C::Input, V::Continuous) => Ok(()),
+            (C::Input, _) => Err("is a discrete input and can only be set in EventMode"),
+            (C::Parameter, V::Tunable) => {
+                Err("is a tunable parameter and can only be set in EventMode")
+            }
+            (C::Parameter, _) => Err("is fixed and cannot be set after initialization"),
+            (C::Output, _) => Err("is an output and cannot be set"),
+            _ => Err("cannot be set in ContinuousTimeMode"),
+        },
+        State::Terminated | State::Error => Err("cannot be set in this state"),
+    }
+}
+
+/// Every state.
+pub const ALL_STATES: [State; 7] = [
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+    State::EventMode,
+    State::ContinuousTimeMode,
+    State::Terminated,
+    State::Error,
+];
+
+/// Bit mask of the states in which `v` may be set: [`settable`] folded over
+/// all states, so that the get/set hot path tests one bit.
+pub const fn settable_states(v: &Variable) -> u8 {
+    let mut mask = 0;
+    let mut i = 0;
+    while i < ALL_STATES.len() {
+        if settable(v, ALL_STATES[i]).is_ok() {
+            mask |= ALL_STATES[i].bit();
+        }
+        i += 1;
+    }
+    mask
 }
 
 /// The `initial` that applies when the table gives none (FMI 2.0 table in
 /// section 2.2.7); `None` for inputs and the independent variable, which have
 /// no `initial`.
-pub fn effective_initial(v: &Variable) -> Option<Initial> {
+pub const fn effective_initial(v: &Variable) -> Option<Initial> {
     if v.initial.is_some() {
         return v.initial;
     }

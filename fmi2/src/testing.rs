@@ -20,6 +20,20 @@ pub fn assert_table_valid<M: Model>() {
     let guid = crate::guid::<M>();
     assert_eq!(guid, crate::guid::<M>());
     assert!(crate::model_description::<M>().contains(&format!("guid=\"{guid}\"")));
+    // The look-up the hot path uses finds every row, with its settable states.
+    for v in M::INFO.variables {
+        let row = crate::table::lookup::<M>(v.value_reference).expect("every vr is found");
+        assert!(std::ptr::eq(row.var, v), "{}: wrong row", v.name);
+        for state in crate::table::ALL_STATES {
+            let settable = crate::table::settable(v, state).is_ok();
+            assert_eq!(
+                row.settable_in & state.bit() != 0,
+                settable,
+                "{} in {state}",
+                v.name
+            );
+        }
+    }
 }
 
 /// Every table start equals the model's own default from `Model::new` (the

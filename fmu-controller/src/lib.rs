@@ -160,13 +160,24 @@ pub struct ControllerModel {
     outputs: Option<ControlOutput>,
 }
 
-/// The parameter or input stored under `vr`.
+/// The parameter or input stored under `vr`. Parameters (below
+/// `FIRST_INPUT_VR`) and inputs are two dense matches: one match over both
+/// compiled to a chain of range tests for the inputs, the hot path.
+#[inline]
 fn slot<'a>(
     params: &'a mut ControllerParams,
     meas: &'a mut Measurement,
     external: &'a mut RefPoint,
     vr: ValueReference,
 ) -> Option<&'a mut f64> {
+    if vr >= FIRST_INPUT_VR {
+        input_slot(meas, external, vr)
+    } else {
+        parameter_slot(params, vr)
+    }
+}
+
+fn parameter_slot(params: &mut ControllerParams, vr: ValueReference) -> Option<&mut f64> {
     let g = &mut params.gains;
     let b = &mut params.body;
     let r = &mut params.rotor;
@@ -201,6 +212,18 @@ fn slot<'a>(
         34 => &mut r.d_t,
         40..=42 => &mut params.p_hover[i(40)],
         43 => &mut params.solver_step,
+        _ => return None,
+    })
+}
+
+#[inline]
+fn input_slot<'a>(
+    meas: &'a mut Measurement,
+    external: &'a mut RefPoint,
+    vr: ValueReference,
+) -> Option<&'a mut f64> {
+    let i = |base: ValueReference| (vr - base) as usize;
+    Some(match vr {
         100..=102 => &mut meas.p[i(100)],
         103..=105 => &mut meas.v[i(103)],
         // R_ij row-major
@@ -318,11 +341,8 @@ impl Model for ControllerModel {
     }
 
     fn check_real(&self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
-        // Inputs take any finite value (the layer has rejected NaN and inf);
-        // only parameters have ranges, checked on a copy.
-        if vr >= FIRST_INPUT_VR {
-            return Ok(());
-        }
+        // Only parameters come here (the layer checks inputs); their ranges
+        // are checked on a copy.
         let (mut params, mut meas, mut external) = (self.params, self.meas, self.external);
         *slot(&mut params, &mut meas, &mut external, vr).ok_or_else(|| Self::unknown(vr))? = value;
         params.validate().map_err(ModelError::from_display)

@@ -312,11 +312,8 @@ impl Model for PlantHiFiModel {
     }
 
     fn check_real(&self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
-        // Inputs (vr >= 100) take any finite value (the layer has rejected NaN
-        // and inf); only parameters have ranges, checked on a copy.
-        if vr >= 100 {
-            return Ok(());
-        }
+        // Only parameters come here (the layer checks inputs); their ranges
+        // are checked on a copy.
         let (mut params, mut sensors, mut inputs) = (self.params, self.sensor_params, self.inputs);
         let slot = Self::slot(&mut params, &mut sensors, &mut inputs, vr)
             .ok_or_else(|| Self::unknown(vr))?;

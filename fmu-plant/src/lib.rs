@@ -7,7 +7,7 @@ use fmi2_layer::model::{Model, ModelError, ModelInfo, ValueReference, Variable};
 use fmi2_layer::rows::concat_rows;
 use heli::plant::{Plant, PlantInputs, PlantState, PLANT_STATES};
 use heli::PlantParams;
-use heli_plant_interface::{output, slot, FIRST_INPUT_VR, ROWS, V};
+use heli_plant_interface::{output, slot, ROWS, V};
 use serde::{Deserialize, Serialize};
 
 const MPS: Option<&str> = Some("m/s");
@@ -121,11 +121,8 @@ impl Model for PlantModel {
     }
 
     fn check_real(&self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
-        // Inputs take any finite value (the layer has rejected NaN and inf);
-        // only parameters have ranges, checked on a copy.
-        if vr >= FIRST_INPUT_VR {
-            return Ok(());
-        }
+        // Only parameters come here (the layer checks inputs); their ranges
+        // are checked on a copy.
         let (mut params, mut inputs) = (self.params, self.inputs);
         *slot(&mut params, &mut inputs, vr).ok_or_else(|| Self::unknown(vr))? = value;
         params.validate().map_err(ModelError::from_display)

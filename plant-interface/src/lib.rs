@@ -91,11 +91,22 @@ pub const ROWS: [Variable; 62] = [
 ];
 
 /// The parameter or input of the plant interface stored under `vr`.
+/// Parameters (below `FIRST_INPUT_VR`) and inputs are two dense matches: one
+/// match over both compiled to a chain of range tests for the inputs.
+#[inline]
 pub fn slot<'a>(
     params: &'a mut PlantParams,
     inputs: &'a mut PlantInputs,
     vr: ValueReference,
 ) -> Option<&'a mut f64> {
+    if vr >= FIRST_INPUT_VR {
+        input_slot(inputs, vr)
+    } else {
+        parameter_slot(params, vr)
+    }
+}
+
+fn parameter_slot(params: &mut PlantParams, vr: ValueReference) -> Option<&mut f64> {
     let b = &mut params.body;
     let r = &mut params.rotor;
     Some(match vr {
@@ -119,6 +130,13 @@ pub fn slot<'a>(
         27 => &mut params.mass_drop_time,
         28 => &mut params.mass_drop_fraction,
         29 => &mut params.solver_step,
+        _ => return None,
+    })
+}
+
+#[inline]
+fn input_slot(inputs: &mut PlantInputs, vr: ValueReference) -> Option<&mut f64> {
+    Some(match vr {
         100 => &mut inputs.t_m,
         101 => &mut inputs.t_t,
         102 => &mut inputs.a_s,
@@ -131,6 +149,7 @@ pub fn slot<'a>(
 
 /// The output `vr` (200–221) of a plant whose (measured) state is `y` and
 /// whose mass is `mass`.
+#[inline]
 pub fn output(y: &PlantState, mass: f64, vr: ValueReference) -> Option<f64> {
     let euler = || heli::so3::euler_zyx(&y.r);
     Some(match vr {
