@@ -53,6 +53,59 @@ pub struct PositionLoop {
     pub u: Vector3<f64>,
 }
 
+/// The part of the position loop (14) that does not depend on σ̂: a function
+/// of the reference and the measured p, v only, so the two mid stages of an
+/// RK4 step (same time, same held measurement) share it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PositionTracking {
+    pub p_e: Vector3<f64>,
+    pub v_e: Vector3<f64>,
+    pub vartheta_f: Vector3<f64>,
+    /// Tanh(ϑ_f / ε_f)
+    pub tanh_vartheta_f: Vector3<f64>,
+    /// g e3 + p̈_c - α_p μ1 - β_p μ2: U before the robust term
+    pub u_nominal: Vector3<f64>,
+}
+
+/// The σ̂-free terms of (14).
+pub fn position_tracking(
+    gains: &Gains,
+    g: f64,
+    reference: &RefPoint,
+    p: &Vector3<f64>,
+    v: &Vector3<f64>,
+) -> PositionTracking {
+    let p_e = p - reference.p;
+    let v_e = v - reference.v;
+    let mu1 = (gains.k_p * p_e + gains.l_p * v_e).map(tanh);
+    let mu2 = (gains.l_p * v_e).map(tanh);
+    let vartheta_f =
+        gains.alpha_p * gains.l_p * mu1 + gains.beta_p * gains.l_p * mu2 + gains.k_p * v_e;
+    let tanh_vartheta_f = (vartheta_f / gains.eps_f).map(tanh);
+    let u_nominal = g * Vector3::z() + reference.a - gains.alpha_p * mu1 - gains.beta_p * mu2;
+    PositionTracking {
+        p_e,
+        v_e,
+        vartheta_f,
+        tanh_vartheta_f,
+        u_nominal,
+    }
+}
+
+impl PositionTracking {
+    /// (14) with the robust term Tanh(ϑ_f/ε_f) σ̂.
+    pub fn with_sigma_hat(&self, sigma_hat: &Vector3<f64>) -> PositionLoop {
+        let robust = self.tanh_vartheta_f.component_mul(sigma_hat);
+        PositionLoop {
+            p_e: self.p_e,
+            v_e: self.v_e,
+            vartheta_f: self.vartheta_f,
+            tanh_vartheta_f: self.tanh_vartheta_f,
+            u: self.u_nominal - robust,
+        }
+    }
+}
+
 /// Position loop control (14).
 pub fn position_loop(
     gains: &Gains,
@@ -62,22 +115,7 @@ pub fn position_loop(
     v: &Vector3<f64>,
     sigma_hat: &Vector3<f64>,
 ) -> PositionLoop {
-    let p_e = p - reference.p;
-    let v_e = v - reference.v;
-    let mu1 = (gains.k_p * p_e + gains.l_p * v_e).map(tanh);
-    let mu2 = (gains.l_p * v_e).map(tanh);
-    let vartheta_f =
-        gains.alpha_p * gains.l_p * mu1 + gains.beta_p * gains.l_p * mu2 + gains.k_p * v_e;
-    let tanh_vartheta_f = (vartheta_f / gains.eps_f).map(tanh);
-    let robust = tanh_vartheta_f.component_mul(sigma_hat);
-    let u = g * Vector3::z() + reference.a - gains.alpha_p * mu1 - gains.beta_p * mu2 - robust;
-    PositionLoop {
-        p_e,
-        v_e,
-        vartheta_f,
-        tanh_vartheta_f,
-        u,
-    }
+    position_tracking(gains, g, reference, p, v).with_sigma_hat(sigma_hat)
 }
 
 /// Adaptive law (15) with its projection: σ̂_i is frozen on |σ̂_i| = κ_fi
@@ -592,7 +630,19 @@ impl Controller {
         meas: &Measurement,
         external: &RefPoint,
     ) -> Result<Kinematics, HeliError> {
-        self.kinematics_at(self.reference_at(t, external), x, meas, true)
+        let reference = self.reference_at(t, external);
+        let tracking = self.tracking(&reference, meas);
+        self.kinematics_at(reference, &tracking, x, meas, true)
+    }
+
+    fn tracking(&self, reference: &RefPoint, meas: &Measurement) -> PositionTracking {
+        position_tracking(
+            &self.params.gains,
+            self.params.body.g,
+            reference,
+            &meas.p,
+            &meas.v,
+        )
     }
 
     /// Everything up to ω̃ and the state rates; ω̇_c only if `with_omega_c_dot`
@@ -601,19 +651,13 @@ impl Controller {
     fn kinematics_at(
         &self,
         reference: RefPoint,
+        tracking: &PositionTracking,
         x: &ControllerState,
         meas: &Measurement,
         with_omega_c_dot: bool,
     ) -> Result<Kinematics, HeliError> {
         let gains = &self.params.gains;
-        let pos = position_loop(
-            gains,
-            self.params.body.g,
-            &reference,
-            &meas.p,
-            &meas.v,
-            &x.sigma_hat,
-        );
+        let pos = tracking.with_sigma_hat(&x.sigma_hat);
         let (x1, x2) = if self.filter_armed {
             (x.x1, x.x2)
         } else {
@@ -661,8 +705,10 @@ impl Controller {
         meas: &Measurement,
         external: &RefPoint,
     ) -> Result<ControllerState, HeliError> {
+        let reference = self.reference_at(t, external);
+        let tracking = self.tracking(&reference, meas);
         Ok(self
-            .kinematics_at(self.reference_at(t, external), x, meas, false)?
+            .kinematics_at(reference, &tracking, x, meas, false)?
             .rate)
     }
 
@@ -791,20 +837,22 @@ impl Stepper for ControllerStepper<'_> {
     fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
         let c = &*self.controller;
         let x = c.state.to_vector();
-        // RK4 evaluates at t, t + dt/2 (twice) and t + dt: keep the last
-        // reference point rather than computing it twice.
-        let mut last_reference: Option<(f64, RefPoint)> = None;
+        // RK4 evaluates at t, t + dt/2 (twice) and t + dt with the
+        // measurement held: the two mid stages share the reference point and
+        // the σ̂-free position terms (9 of the 12 tanh of a stage).
+        let mut last: Option<(f64, RefPoint, PositionTracking)> = None;
         let rate = |ts: f64, y: &ControllerVector| {
-            let reference = match last_reference {
-                Some((tr, r)) if tr == ts => r,
+            let (reference, tracking) = match last {
+                Some((tr, r, p)) if tr == ts => (r, p),
                 _ => {
                     let r = c.reference_at(ts, self.external);
-                    last_reference = Some((ts, r));
-                    r
+                    let p = c.tracking(&r, self.meas);
+                    last = Some((ts, r, p));
+                    (r, p)
                 }
             };
             let s = ControllerState::from_vector(y);
-            Ok(c.kinematics_at(reference, &s, self.meas, false)?
+            Ok(c.kinematics_at(reference, &tracking, &s, self.meas, false)?
                 .rate
                 .to_vector())
         };

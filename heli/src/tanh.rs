@@ -88,11 +88,12 @@ mod tests {
 
     #[test]
     fn matches_known_values() {
-        // tanh(0.5) and tanh(1) and tanh(2) to 20 digits.
+        // tanh(0.5), tanh(1), tanh(2) rounded to the nearest double (from
+        // 40-digit decimal arithmetic).
         let known = [
-            (0.5, 0.462_117_157_260_009_758_5),
-            (1.0, 0.761_594_155_955_764_888_1),
-            (2.0, 0.964_027_580_075_816_883_9),
+            (0.5, 0.462_117_157_260_009_74),
+            (1.0, 0.761_594_155_955_764_9),
+            (2.0, 0.964_027_580_075_816_9),
         ];
         for (x, expect) in known {
             assert!(ulps(tanh(x), expect) <= 1.0, "tanh({x}) = {}", tanh(x));
