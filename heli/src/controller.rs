@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::HeliError;
 use crate::integrator::{self, time_eps, Stepper};
 use crate::params::{ControllerParams, Gains, ReferenceKind, Rotor};
-use crate::so3::{hat, vee};
+use crate::so3::{hat, vee, vee_transpose_product};
 use crate::tanh::tanh;
 use crate::trajectory::{self, RefPoint, LIFT_END};
 
@@ -81,7 +81,7 @@ pub fn position_tracking(
     let mu2 = (gains.l_p * v_e).map(tanh);
     let vartheta_f =
         gains.alpha_p * gains.l_p * mu1 + gains.beta_p * gains.l_p * mu2 + gains.k_p * v_e;
-    let tanh_vartheta_f = (vartheta_f / gains.eps_f).map(tanh);
+    let tanh_vartheta_f = (vartheta_f * (1.0 / gains.eps_f)).map(tanh);
     let u_nominal = g * Vector3::z() + reference.a - gains.alpha_p * mu1 - gains.beta_p * mu2;
     PositionTracking {
         p_e,
@@ -159,7 +159,7 @@ fn unit_thrust_direction(u: &Vector3<f64>) -> Result<(Vector3<f64>, f64), HeliEr
     if n == 0.0 {
         return Err(undefined);
     }
-    let b = u / n;
+    let b = u * (1.0 / n);
     if 1.0 + b.z <= L_MARGIN {
         return Err(undefined);
     }
@@ -243,18 +243,19 @@ fn command_attitude_derivatives(
     u_ddot: Option<&Vector3<f64>>,
 ) -> Result<CommandAttitude, HeliError> {
     let (b, n) = unit_thrust_direction(u)?;
+    let inv_n = 1.0 / n;
     // (40): ḃ = (I - b bᵀ) U̇ / ‖U‖.
     let n_dot = b.dot(u_dot);
-    let b_dot = (u_dot - b * n_dot) / n;
-    let s = 1.0 + b.z;
+    let b_dot = (u_dot - b * n_dot) * inv_n;
+    let inv_s = 1.0 / (1.0 + b.z);
     let s1 = b_dot.z;
     let (bx, by) = (b.x, b.y);
     let (dx, dy) = (b_dot.x, b_dot.y);
     // (q, q̇) of b_y², b_x², b_x b_y; then q/s and its derivative.
     let q = [by * by, bx * bx, bx * by];
     let q1 = [2.0 * by * dy, 2.0 * bx * dx, dx * by + bx * dy];
-    let quotient = |i: usize| q[i] / s;
-    let quotient_dot = |i: usize| q1[i] / s - q[i] * s1 / (s * s);
+    let quotient = |i: usize| q[i] * inv_s;
+    let quotient_dot = |i: usize| (q1[i] - q[i] * s1 * inv_s) * inv_s;
     let r_c = command_attitude_entries(b.z, bx, by, quotient(0), quotient(1), quotient(2));
     let r_c_dot = command_attitude_entries(
         s1,
@@ -264,8 +265,7 @@ fn command_attitude_derivatives(
         quotient_dot(1),
         quotient_dot(2),
     );
-    let r_c_t = r_c.transpose();
-    let omega_c = vee(&(r_c_t * r_c_dot));
+    let omega_c = vee_transpose_product(&r_c, &r_c_dot);
     let Some(u_ddot) = u_ddot else {
         return Ok(CommandAttitude {
             r_c,
@@ -275,7 +275,7 @@ fn command_attitude_derivatives(
     };
     // The derivative of (40), and q̈/s terms of the second derivative.
     let n_ddot_part = b_dot.dot(u_dot) + b.dot(u_ddot);
-    let b_ddot = (u_ddot - b_dot * n_dot - b * n_ddot_part) / n - b_dot * (n_dot / n);
+    let b_ddot = (u_ddot - b_dot * n_dot - b * n_ddot_part) * inv_n - b_dot * (n_dot * inv_n);
     let s2 = b_ddot.z;
     let (ddx, ddy) = (b_ddot.x, b_ddot.y);
     let q2 = [
@@ -284,8 +284,8 @@ fn command_attitude_derivatives(
         ddx * by + 2.0 * dx * dy + bx * ddy,
     ];
     let quotient_ddot = |i: usize| {
-        q2[i] / s - 2.0 * q1[i] * s1 / (s * s) - q[i] * s2 / (s * s)
-            + 2.0 * q[i] * s1 * s1 / (s * s * s)
+        (q2[i] - (2.0 * q1[i] * s1 + q[i] * s2) * inv_s + 2.0 * q[i] * s1 * s1 * inv_s * inv_s)
+            * inv_s
     };
     let r_c_ddot = command_attitude_entries(
         s2,
@@ -298,7 +298,7 @@ fn command_attitude_derivatives(
     Ok(CommandAttitude {
         r_c,
         omega_c,
-        omega_c_dot: vee(&(r_c_t * r_c_ddot)),
+        omega_c_dot: vee_transpose_product(&r_c, &r_c_ddot),
     })
 }
 
@@ -313,7 +313,9 @@ pub struct AttitudeError {
     pub r_e: Matrix3<f64>,
     /// e_R = (R_e - R_eᵀ)^∨ / (2 sqrt(1 + tr R_e))
     pub e_r: Vector3<f64>,
-    /// Ω = (tr(R_e) I - R_eᵀ + 2 e_R e_Rᵀ) / (2 sqrt(1 + tr R_e))
+    /// Ω = (tr(R_e) I - R_eᵀ + 2 e_R e_Rᵀ) / (2 sqrt(1 + tr R_e)), computed as
+    /// ½(q₀ I + e_R^×): e_R is the vector part and q₀ = scale/4 the scalar part
+    /// of the unit quaternion of R_e, for which the two are equal.
     pub omega: Matrix3<f64>,
     /// 2 sqrt(1 + tr R_e)
     pub scale: f64,
@@ -324,7 +326,7 @@ const TRACE_MARGIN: f64 = 1e-12;
 
 /// Attitude error (25); R = -R_c (tr R_e = -1, ‖e_R‖ = 1) is an error.
 pub fn attitude_error(r_c: &Matrix3<f64>, r: &Matrix3<f64>) -> Result<AttitudeError, HeliError> {
-    let r_e = r_c.transpose() * r;
+    let r_e = r_c.tr_mul(r);
     let trace = r_e.trace();
     if !trace.is_finite() {
         return Err(HeliError::NonFinite { what: "R" });
@@ -333,9 +335,8 @@ pub fn attitude_error(r_c: &Matrix3<f64>, r: &Matrix3<f64>) -> Result<AttitudeEr
         return Err(HeliError::AttitudeErrorSingular { trace });
     }
     let scale = 2.0 * (1.0 + trace).sqrt();
-    let e_r = 2.0 * vee(&r_e) / scale;
-    let omega =
-        (trace * Matrix3::identity() - r_e.transpose() + 2.0 * e_r * e_r.transpose()) / scale;
+    let e_r = vee(&r_e) * (2.0 / scale);
+    let omega = quaternion_rate_matrix(scale / 4.0, &e_r);
     Ok(AttitudeError {
         r_e,
         e_r,
@@ -350,7 +351,7 @@ pub fn angular_velocity_error(
     omega: &Vector3<f64>,
     omega_c: &Vector3<f64>,
 ) -> Vector3<f64> {
-    omega - err.r_e.transpose() * omega_c
+    omega - err.r_e.tr_mul(omega_c)
 }
 
 /// ė_R = Ω ω_e (26a).
@@ -358,40 +359,45 @@ pub fn attitude_error_rate(err: &AttitudeError, omega_e: &Vector3<f64>) -> Vecto
     err.omega * omega_e
 }
 
-/// Ω̇ along Ṙ_e = R_e ω_e^×.
-pub fn omega_matrix_rate(err: &AttitudeError, omega_e: &Vector3<f64>) -> Matrix3<f64> {
-    let r_e_dot = err.r_e * hat(omega_e);
-    let trace_dot = r_e_dot.trace();
-    let e_dot = attitude_error_rate(err, omega_e);
-    let scale_dot = 2.0 * trace_dot / err.scale;
-    (trace_dot * Matrix3::identity() - r_e_dot.transpose()
-        + 2.0 * (e_dot * err.e_r.transpose() + err.e_r * e_dot.transpose()))
-        / err.scale
-        - err.omega * (scale_dot / err.scale)
+/// ½(q₀ I + q^×): Ω of (26a) in terms of the unit quaternion (q₀, q) of R_e.
+fn quaternion_rate_matrix(q0: f64, q: &Vector3<f64>) -> Matrix3<f64> {
+    (q0 * Matrix3::identity() + hat(q)) * 0.5
 }
 
-fn omega_inverse(err: &AttitudeError) -> Result<Matrix3<f64>, HeliError> {
-    err.omega
-        .try_inverse()
-        .ok_or(HeliError::AttitudeErrorSingular {
-            trace: err.r_e.trace(),
-        })
+/// Ω̇ along Ṙ_e = R_e ω_e^×: Ω̇ = ½(q̇₀ I + ė_R^×) with ė_R = Ω ω_e and the
+/// quaternion kinematics q̇₀ = -½ e_R·ω_e.
+pub fn omega_matrix_rate(err: &AttitudeError, omega_e: &Vector3<f64>) -> Matrix3<f64> {
+    let e_dot = attitude_error_rate(err, omega_e);
+    let q0_dot = -0.5 * err.e_r.dot(omega_e);
+    quaternion_rate_matrix(q0_dot, &e_dot)
+}
+
+/// Ω⁻¹ in closed form. e_R is the vector part q of the unit quaternion of R_e
+/// and q₀ = √(1 + tr R_e)/2 = scale/4 its scalar part, so (26a) is
+/// Ω = ½(q₀ I + q^×) and, with q₀² + ‖q‖² = 1,
+/// Ω⁻¹ = 2 (q₀² I + q qᵀ - q₀ q^×)/q₀. q₀ > 0 since `attitude_error` rejects
+/// tr R_e ≈ -1, so no 3×3 inversion (and no failure) is needed.
+pub fn omega_inverse(err: &AttitudeError) -> Matrix3<f64> {
+    let q0 = err.scale / 4.0;
+    let q = &err.e_r;
+    (q0 * q0 * Matrix3::identity() + q * q.transpose() - q0 * hat(q)) * (2.0 / q0)
+}
+
+/// Ω⁻¹ e_R = 2 e_R / q₀ (q^× q = 0 in the closed form of [`omega_inverse`]).
+fn omega_inverse_e_r(err: &AttitudeError) -> Vector3<f64> {
+    err.e_r * (8.0 / err.scale)
 }
 
 /// Virtual control (27): α_R = -k_R Ω⁻¹ e_R.
-pub fn virtual_control(k_r: f64, omega_inv: &Matrix3<f64>, e_r: &Vector3<f64>) -> Vector3<f64> {
-    -k_r * omega_inv * e_r
+pub fn virtual_control(k_r: f64, err: &AttitudeError) -> Vector3<f64> {
+    -k_r * omega_inverse_e_r(err)
 }
 
 /// α̇_R analytically: -k_R (-Ω⁻¹ Ω̇ Ω⁻¹ e_R + ω_e), using Ω⁻¹ ė_R = ω_e.
-pub fn virtual_control_rate(
-    k_r: f64,
-    err: &AttitudeError,
-    omega_inv: &Matrix3<f64>,
-    omega_e: &Vector3<f64>,
-) -> Vector3<f64> {
+pub fn virtual_control_rate(k_r: f64, err: &AttitudeError, omega_e: &Vector3<f64>) -> Vector3<f64> {
     let omega_dot = omega_matrix_rate(err, omega_e);
-    -k_r * (-(omega_inv * omega_dot * omega_inv * err.e_r) + omega_e)
+    let w = omega_dot * omega_inverse_e_r(err);
+    -k_r * (-(omega_inverse(err) * w) + omega_e)
 }
 
 /// Inputs of the attitude loop (28).
@@ -414,7 +420,7 @@ pub fn attitude_loop(a: &AttitudeLoopInput<'_>) -> Vector3<f64> {
     let j = |x: Vector3<f64>| a.j.component_mul(&x);
     let r_e_t = a.err.r_e.transpose();
     let e_r = &a.err.e_r;
-    let barrier = a.err.omega.transpose() * e_r / (1.0 - e_r.norm_squared());
+    let barrier = a.err.omega.transpose() * e_r * (1.0 / (1.0 - e_r.norm_squared()));
     let robust = a.tanh_omega_tilde.component_mul(a.zeta_hat);
     -a.gains.k_omega * a.omega_tilde + a.omega.cross(&j(*a.omega))
         - j(a.omega_e.cross(&(r_e_t * a.cmd.omega_c)))
@@ -426,7 +432,7 @@ pub fn attitude_loop(a: &AttitudeLoopInput<'_>) -> Vector3<f64> {
 
 /// Tanh(ω̃/ε_τ) of (28) and (29).
 pub fn tanh_omega_tilde(gains: &Gains, omega_tilde: &Vector3<f64>) -> Vector3<f64> {
-    (omega_tilde / gains.eps_tau).map(tanh)
+    (omega_tilde * (1.0 / gains.eps_tau)).map(tanh)
 }
 
 /// Adaptive law (29): ς̂̇_i = γ_τ1 [tanh(ω̃_i/ε_τ) ω̃_i - γ_τ2 ς̂_i], with
@@ -557,7 +563,6 @@ struct Kinematics {
     x2_dot: Vector3<f64>,
     cmd: CommandAttitude,
     err: AttitudeError,
-    omega_inv: Matrix3<f64>,
     omega_e: Vector3<f64>,
     omega_tilde: Vector3<f64>,
     tanh_omega_tilde: Vector3<f64>,
@@ -670,9 +675,8 @@ impl Controller {
             command_attitude_velocity(&x1, &x2)?
         };
         let err = attitude_error(&cmd.r_c, &meas.r)?;
-        let omega_inv = omega_inverse(&err)?;
         let omega_e = angular_velocity_error(&err, &meas.omega, &cmd.omega_c);
-        let alpha_r = virtual_control(gains.k_r, &omega_inv, &err.e_r);
+        let alpha_r = virtual_control(gains.k_r, &err);
         let omega_tilde = omega_e - alpha_r;
         let tanh_omega_tilde = tanh_omega_tilde(gains, &omega_tilde);
         let rate = ControllerState {
@@ -689,7 +693,6 @@ impl Controller {
             x2_dot,
             cmd,
             err,
-            omega_inv,
             omega_e,
             omega_tilde,
             tanh_omega_tilde,
@@ -722,7 +725,7 @@ impl Controller {
         let x = self.state;
         let k = self.kinematics(t, &x, meas, external)?;
         let gains = &self.params.gains;
-        let alpha_r_dot = virtual_control_rate(gains.k_r, &k.err, &k.omega_inv, &k.omega_e);
+        let alpha_r_dot = virtual_control_rate(gains.k_r, &k.err, &k.omega_e);
         let tau_c = attitude_loop(&AttitudeLoopInput {
             gains,
             j: &self.params.body.j,
@@ -1022,7 +1025,8 @@ mod tests {
         let err_of = |t: f64| attitude_error(&cmd_of(t).r_c, &r_of(t)).unwrap();
         let alpha_of = |t: f64| {
             let e = err_of(t);
-            virtual_control(k_r, &e.omega.try_inverse().unwrap(), &e.e_r)
+            // (27) with a numerical inverse: checks the closed forms too.
+            -k_r * e.omega.try_inverse().unwrap() * e.e_r
         };
         for &t in &[0.5, 2.0, 6.0] {
             let err = err_of(t);
@@ -1036,12 +1040,61 @@ mod tests {
                 rel(e_dot, fd(|s| err_of(s).e_r, t, d)) < 1e-6,
                 "e_R dot at {t}"
             );
-            let omega_inv = err.omega.try_inverse().unwrap();
-            let alpha_dot = virtual_control_rate(k_r, &err, &omega_inv, &omega_e);
+            let alpha_dot = virtual_control_rate(k_r, &err, &omega_e);
             assert!(
                 rel(alpha_dot, fd(alpha_of, t, d)) < 1e-6,
                 "alpha_R dot at {t}"
             );
+        }
+    }
+
+    #[test]
+    fn omega_equals_the_papers_formula() {
+        let mut rng = Lcg(5);
+        for _ in 0..2000 {
+            let r_c = rotation_from_euler_zyx(rng.next() * 3.0, rng.next() * 1.5, rng.next() * 3.0);
+            let r = rotation_from_euler_zyx(rng.next() * 3.0, rng.next() * 1.5, rng.next() * 3.0);
+            let Ok(err) = attitude_error(&r_c, &r) else {
+                continue;
+            };
+            if err.scale < 0.5 {
+                continue; // towards R = -R_c the paper's form loses digits
+            }
+            let tr = err.r_e.trace();
+            let e = err.e_r;
+            let paper = (tr * Matrix3::identity() - err.r_e.transpose() + 2.0 * e * e.transpose())
+                / (2.0 * (1.0 + tr).sqrt());
+            // Both are exact for a rotation; the rounding of 1 + tr R_e grows as 1/scale².
+            let tolerance = 1e-14 / (err.scale * err.scale);
+            assert!(
+                (err.omega - paper).norm() < tolerance,
+                "{} vs {paper}",
+                err.omega
+            );
+        }
+    }
+
+    #[test]
+    fn closed_form_omega_inverse_equals_the_numerical_inverse() {
+        let mut rng = Lcg(11);
+        for _ in 0..2000 {
+            let r_c = rotation_from_euler_zyx(rng.next() * 3.0, rng.next() * 1.5, rng.next() * 3.0);
+            let r = rotation_from_euler_zyx(rng.next() * 3.0, rng.next() * 1.5, rng.next() * 3.0);
+            let Ok(err) = attitude_error(&r_c, &r) else {
+                continue;
+            };
+            if err.scale < 1.0 {
+                continue; // towards R = -R_c (q₀ → 0) Ω is ill-conditioned
+            }
+            let numeric = err.omega.try_inverse().unwrap();
+            let closed = omega_inverse(&err);
+            assert!(
+                (closed - numeric).norm() <= 1e-12 * numeric.norm(),
+                "{closed} vs {numeric}"
+            );
+            let alpha = virtual_control(3.0, &err);
+            let expect = -3.0 * numeric * err.e_r;
+            assert!((alpha - expect).norm() <= 1e-12 * (1.0 + expect.norm()));
         }
     }
 

@@ -130,7 +130,7 @@ pub fn rigid_body_derivative(
     let omega_dot = (-x.omega.cross(&j_omega) + loads.tau + loads.tau_ext).component_div(j);
     PlantState {
         p: x.v,
-        v: -g * Vector3::z() + (x.r * loads.f + loads.f_ext) / mass,
+        v: -g * Vector3::z() + (x.r * loads.f + loads.f_ext) * (1.0 / mass),
         r: x.r * hat(&x.omega),
         omega: omega_dot,
     }
