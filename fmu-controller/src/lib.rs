@@ -222,16 +222,20 @@ fn input_slot<'a>(
     external: &'a mut RefPoint,
     vr: ValueReference,
 ) -> Option<&'a mut f64> {
-    let i = |base: ValueReference| (vr - base) as usize;
-    Some(match vr {
-        100..=102 => &mut meas.p[i(100)],
-        103..=105 => &mut meas.v[i(103)],
+    // The inputs come in threes (p, v, the rows of R, ω, the external p_c,
+    // ṗ_c, p̈_c): a match on the group, exact values only, is one jump table
+    // (range patterns become a chain of comparisons).
+    let i = vr.checked_sub(FIRST_INPUT_VR)? as usize;
+    let k = i % 3;
+    Some(match i / 3 {
+        0 => &mut meas.p[k],
+        1 => &mut meas.v[k],
         // R_ij row-major
-        106..=114 => &mut meas.r[(i(106) / 3, i(106) % 3)],
-        115..=117 => &mut meas.omega[i(115)],
-        118..=120 => &mut external.p[i(118)],
-        121..=123 => &mut external.v[i(121)],
-        124..=126 => &mut external.a[i(124)],
+        2 | 3 | 4 => &mut meas.r[(i / 3 - 2, k)],
+        5 => &mut meas.omega[k],
+        6 => &mut external.p[k],
+        7 => &mut external.v[k],
+        8 => &mut external.a[k],
         _ => return None,
     })
 }
@@ -348,6 +352,7 @@ impl Model for ControllerModel {
         params.validate().map_err(ModelError::from_display)
     }
 
+    #[inline]
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
         *slot(&mut self.params, &mut self.meas, &mut self.external, vr)
             .ok_or_else(|| Self::unknown(vr))? = value;

@@ -68,6 +68,25 @@ impl PlantModel {
         Ok(())
     }
 
+    /// Parameters, inputs, derivatives, and outputs before initialisation.
+    #[inline(never)]
+    fn get_other_real(&mut self, vr: ValueReference) -> Result<f64, ModelError> {
+        if let Some(v) = slot(&mut self.params, &mut self.inputs, vr) {
+            return Ok(*v);
+        }
+        self.sync_initial_state()?;
+        let s = &self.plant.state;
+        if let Some(y) = output(s, self.plant.mass(), vr) {
+            return Ok(y);
+        }
+        match vr {
+            300..=317 => {
+                Ok(self.plant.derivative(s, &self.inputs).to_vector()[(vr - 300) as usize])
+            }
+            _ => Err(Self::unknown(vr)),
+        }
+    }
+
     fn unknown(vr: ValueReference) -> ModelError {
         ModelError::Computation(format!(
             "heli_plant has no Real variable with value reference {vr}"
@@ -103,21 +122,15 @@ impl Model for PlantModel {
         }
     }
 
+    #[inline]
     fn get_real(&mut self, vr: ValueReference) -> Result<f64, ModelError> {
-        if let Some(v) = slot(&mut self.params, &mut self.inputs, vr) {
-            return Ok(*v);
-        }
-        self.sync_initial_state()?;
-        let s = &self.plant.state;
-        if let Some(y) = output(s, self.plant.mass(), vr) {
-            return Ok(y);
-        }
-        match vr {
-            300..=317 => {
-                Ok(self.plant.derivative(s, &self.inputs).to_vector()[(vr - 300) as usize])
+        // The outputs, read every step, first and without the rest inlined.
+        if self.initialized {
+            if let Some(y) = output(&self.plant.state, self.plant.mass(), vr) {
+                return Ok(y);
             }
-            _ => Err(Self::unknown(vr)),
         }
+        self.get_other_real(vr)
     }
 
     fn check_real(&self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
@@ -128,6 +141,7 @@ impl Model for PlantModel {
         params.validate().map_err(ModelError::from_display)
     }
 
+    #[inline]
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
         let slot = slot(&mut self.params, &mut self.inputs, vr).ok_or_else(|| Self::unknown(vr))?;
         *slot = value;

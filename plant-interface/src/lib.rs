@@ -136,31 +136,41 @@ fn parameter_slot(params: &mut PlantParams, vr: ValueReference) -> Option<&mut f
 
 #[inline]
 fn input_slot(inputs: &mut PlantInputs, vr: ValueReference) -> Option<&mut f64> {
+    // Exact values only: Rust lowers range patterns to a chain of
+    // comparisons, exact ones to a jump table.
     Some(match vr {
         100 => &mut inputs.t_m,
         101 => &mut inputs.t_t,
         102 => &mut inputs.a_s,
         103 => &mut inputs.b_s,
-        104..=106 => &mut inputs.f_ext[(vr - 104) as usize],
-        107..=109 => &mut inputs.tau_ext[(vr - 107) as usize],
+        104 => &mut inputs.f_ext.x,
+        105 => &mut inputs.f_ext.y,
+        106 => &mut inputs.f_ext.z,
+        107 => &mut inputs.tau_ext.x,
+        108 => &mut inputs.tau_ext.y,
+        109 => &mut inputs.tau_ext.z,
         _ => return None,
     })
 }
 
 /// The output `vr` (200–221) of a plant whose (measured) state is `y` and
-/// whose mass is `mass`.
+/// whose mass is `mass`. The outputs come in threes (p, v, the rows of R, ω,
+/// the Euler angles), so a match on the group, exact values only, is one jump
+/// table.
 #[inline]
 pub fn output(y: &PlantState, mass: f64, vr: ValueReference) -> Option<f64> {
-    let euler = || heli::so3::euler_zyx(&y.r);
-    Some(match vr {
-        200..=202 => y.p[(vr - 200) as usize],
-        203..=205 => y.v[(vr - 203) as usize],
-        206..=214 => y.r[((vr - 206) as usize / 3, (vr - 206) as usize % 3)],
-        215..=217 => y.omega[(vr - 215) as usize],
-        218 => euler().0,
-        219 => euler().1,
-        220 => euler().2,
-        221 => mass,
+    let i = vr.checked_sub(200)? as usize;
+    let k = i % 3;
+    Some(match i / 3 {
+        0 => y.p[k],
+        1 => y.v[k],
+        2 | 3 | 4 => y.r[(i / 3 - 2, k)],
+        5 => y.omega[k],
+        6 => {
+            let (phi, theta, psi) = heli::so3::euler_zyx(&y.r);
+            [phi, theta, psi][k]
+        }
+        7 if k == 0 => mass,
         _ => return None,
     })
 }
