@@ -231,7 +231,9 @@ fn input_slot<'a>(
         0 => &mut meas.p[k],
         1 => &mut meas.v[k],
         // R_ij row-major
-        2 | 3 | 4 => &mut meas.r[(i / 3 - 2, k)],
+        2 => &mut meas.r[(0, k)],
+        3 => &mut meas.r[(1, k)],
+        4 => &mut meas.r[(2, k)],
         5 => &mut meas.omega[k],
         6 => &mut external.p[k],
         7 => &mut external.v[k],

@@ -164,7 +164,9 @@ pub fn output(y: &PlantState, mass: f64, vr: ValueReference) -> Option<f64> {
     Some(match i / 3 {
         0 => y.p[k],
         1 => y.v[k],
-        2 | 3 | 4 => y.r[(i / 3 - 2, k)],
+        2 => y.r[(0, k)],
+        3 => y.r[(1, k)],
+        4 => y.r[(2, k)],
         5 => y.omega[k],
         6 => {
             let (phi, theta, psi) = heli::so3::euler_zyx(&y.r);
