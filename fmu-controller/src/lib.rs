@@ -5,6 +5,7 @@
 
 use fmi2_layer::model::{Model, ModelError, ModelInfo, ValueReference, Variable};
 use heli::controller::{ControlOutput, ControllerState, ControllerVector, CONTROLLER_STATES};
+use heli::integrator::time_eps;
 use heli::{Controller, ControllerParams, Measurement, RefPoint, ReferenceKind};
 use serde::{Deserialize, Serialize};
 
@@ -395,10 +396,15 @@ impl Model for ControllerModel {
     }
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
-        // The outputs read at t already hold the first RK4 stage.
+        // The outputs read at t already hold the first RK4 stage. The master's
+        // t is a k·h of its own, this FMU's time a sum of steps: they differ by
+        // an ulp in a third of the steps at h = 1 ms, which must not cost a
+        // second evaluation of the law (the layer has checked t against the
+        // FMU time to `time_eps`).
         let rate_at_t = self
             .outputs
-            .filter(|_| t == self.time)
+            .as_ref()
+            .filter(|_| (t - self.time).abs() <= time_eps(t))
             .map(|out| out.state_rate);
         // A failed step leaves the controller as it was (the core's contract).
         self.controller

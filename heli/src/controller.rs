@@ -569,6 +569,23 @@ struct Kinematics {
     rate: ControllerState,
 }
 
+/// The largest max |RᵀR - I| of a measured attitude the law accepts: a
+/// rotation rounded to single precision or printed to six decimals passes;
+/// zeros or an unset input do not. The law's closed forms (Ω, Ω⁻¹) hold for
+/// rotations only.
+pub const ROTATION_TOLERANCE: f64 = 1e-4;
+
+fn check_rotation(r: &Matrix3<f64>) -> Result<(), HeliError> {
+    let deviation = (r.tr_mul(r) - Matrix3::identity()).abs().max();
+    if deviation <= ROTATION_TOLERANCE {
+        Ok(())
+    } else if deviation.is_finite() {
+        Err(HeliError::NotARotation { deviation })
+    } else {
+        Err(HeliError::NonFinite { what: "R" })
+    }
+}
+
 /// The controller: parameters, internal state and its discrete states.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
@@ -708,6 +725,7 @@ impl Controller {
         meas: &Measurement,
         external: &RefPoint,
     ) -> Result<ControllerState, HeliError> {
+        check_rotation(&meas.r)?;
         let reference = self.reference_at(t, external);
         let tracking = self.tracking(&reference, meas);
         Ok(self
@@ -722,6 +740,7 @@ impl Controller {
         meas: &Measurement,
         external: &RefPoint,
     ) -> Result<ControlOutput, HeliError> {
+        check_rotation(&meas.r)?;
         let x = self.state;
         let k = self.kinematics(t, &x, meas, external)?;
         let gains = &self.params.gains;
@@ -782,6 +801,7 @@ impl Controller {
         external: &RefPoint,
         rate_at_t: Option<&ControllerState>,
     ) -> Result<(), HeliError> {
+        check_rotation(&meas.r)?;
         let before = (self.state, self.figure_eight, self.filter_armed);
         if !self.filter_armed {
             self.state = self.effective_state(t, meas, external);
@@ -1046,6 +1066,34 @@ mod tests {
                 "alpha_R dot at {t}"
             );
         }
+    }
+
+    #[test]
+    fn a_measured_attitude_that_is_not_a_rotation_is_refused() {
+        let ctl = Controller::new(ControllerParams::default(), 0.0).unwrap();
+        let plant = crate::Plant::new(PlantParams::default(), 0.0).unwrap();
+        let mut meas = crate::sim::measure(&plant);
+        let external = RefPoint::default();
+        assert!(ctl.evaluate(0.0, &meas, &external).is_ok());
+        // Rounded to six decimals: still accepted.
+        meas.r = rotation_from_euler_zyx(0.3, 0.2, 0.1).map(|x| (x * 1e6).round() / 1e6);
+        assert!(ctl.evaluate(0.0, &meas, &external).is_ok());
+        meas.r = Matrix3::zeros();
+        assert!(matches!(
+            ctl.evaluate(0.0, &meas, &external),
+            Err(HeliError::NotARotation { deviation }) if deviation == 1.0
+        ));
+        let mut stepped = ctl.clone();
+        assert!(matches!(
+            stepped.do_step(0.0, 1e-3, &meas, &external),
+            Err(HeliError::NotARotation { .. })
+        ));
+        assert_eq!(stepped, ctl, "a refused step changes nothing");
+        meas.r[(1, 2)] = f64::NAN;
+        assert!(matches!(
+            ctl.state_rate(0.0, &ctl.state, &meas, &external),
+            Err(HeliError::NonFinite { what: "R" })
+        ));
     }
 
     #[test]

@@ -22,6 +22,9 @@ pub enum HeliError {
     NonFinite { what: &'static str },
     /// One step would need more than `integrator::MAX_SUBSTEPS` substeps.
     StepTooLong { h: f64, solver_step: f64 },
+    /// The measured attitude R is not a rotation: max |RᵀR - I| above
+    /// `controller::ROTATION_TOLERANCE` (e.g. a master that feeds zeros).
+    NotARotation { deviation: f64 },
 }
 
 impl HeliError {
@@ -61,6 +64,11 @@ impl fmt::Display for HeliError {
                 "a step of {h} s needs more than {:e} RK4 substeps of at most solver_step = {solver_step} s: \
                  use shorter communication steps or a larger solver_step",
                 crate::integrator::MAX_SUBSTEPS
+            ),
+            HeliError::NotARotation { deviation } => write!(
+                f,
+                "the measured R is not a rotation: max |R^T R - I| = {deviation} > {:e}",
+                crate::controller::ROTATION_TOLERANCE
             ),
         }
     }

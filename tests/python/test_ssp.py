@@ -8,8 +8,8 @@ fmpy 0.3.32 (fmpy.ssp.simulation.simulate_ssp; note fmpy.ssp.simulate is a CLI
 script that parses sys.argv on import, so it is not imported here):
 - it initialises every connector value to 0.0 and ignores the FMUs' start
   values, so in the first doStep the controller gets R = 0 (all R_ij = 0) and
-  refuses it with fmi2Error ("attitude error singular", SPEC 4 item 2: an error,
-  never a NaN). This cannot be fixed in the SSD: SSP 1.0 connectors carry no
+  refuses it with fmi2Error ("the measured R is not a rotation", SPEC 4 item 2:
+  an error, never a NaN). This cannot be fixed in the SSD: SSP 1.0 connectors carry no
   start values and fmpy does not apply SSD ParameterBindings. build-fmu/src/ssp.rs
   is unchanged. The test seeds the connectors with the FMUs' own values after
   instantiation (a 15-line wrapper around fmpy's instantiate_fmu) and otherwise
@@ -61,7 +61,7 @@ def test_fmpy_stock_master_feeds_zero_attitude_and_controller_refuses(ssp_file, 
     with pytest.raises(FMICallException) as e:
         S.simulate_ssp(ssp_file, stop_time=0.01, step_size=H)
     assert "fmi2DoStep" in str(e.value)
-    assert "singular" in capfd.readouterr().out  # the controller logged why
+    assert "is not a rotation" in capfd.readouterr().out  # the controller logged why
 
 
 @pytest.fixture(scope="module")
