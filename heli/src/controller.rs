@@ -1096,18 +1096,22 @@ mod tests {
         ));
     }
 
+    /// Attitude errors of 2000 random pairs (R_c, R), those with
+    /// 2 sqrt(1 + tr R_e) >= `min_scale` (away from R = -R_c, where (26a) and
+    /// Ω⁻¹ lose digits).
+    fn random_attitude_errors(seed: u64, min_scale: f64) -> Vec<AttitudeError> {
+        let mut rng = Lcg(seed);
+        let mut rotation =
+            || rotation_from_euler_zyx(rng.next() * 3.0, rng.next() * 1.5, rng.next() * 3.0);
+        (0..2000)
+            .filter_map(|_| attitude_error(&rotation(), &rotation()).ok())
+            .filter(|err| err.scale >= min_scale)
+            .collect()
+    }
+
     #[test]
     fn omega_equals_the_papers_formula() {
-        let mut rng = Lcg(5);
-        for _ in 0..2000 {
-            let r_c = rotation_from_euler_zyx(rng.next() * 3.0, rng.next() * 1.5, rng.next() * 3.0);
-            let r = rotation_from_euler_zyx(rng.next() * 3.0, rng.next() * 1.5, rng.next() * 3.0);
-            let Ok(err) = attitude_error(&r_c, &r) else {
-                continue;
-            };
-            if err.scale < 0.5 {
-                continue; // towards R = -R_c the paper's form loses digits
-            }
+        for err in random_attitude_errors(5, 0.5) {
             let tr = err.r_e.trace();
             let e = err.e_r;
             let paper = (tr * Matrix3::identity() - err.r_e.transpose() + 2.0 * e * e.transpose())
@@ -1124,16 +1128,7 @@ mod tests {
 
     #[test]
     fn closed_form_omega_inverse_equals_the_numerical_inverse() {
-        let mut rng = Lcg(11);
-        for _ in 0..2000 {
-            let r_c = rotation_from_euler_zyx(rng.next() * 3.0, rng.next() * 1.5, rng.next() * 3.0);
-            let r = rotation_from_euler_zyx(rng.next() * 3.0, rng.next() * 1.5, rng.next() * 3.0);
-            let Ok(err) = attitude_error(&r_c, &r) else {
-                continue;
-            };
-            if err.scale < 1.0 {
-                continue; // towards R = -R_c (q₀ → 0) Ω is ill-conditioned
-            }
+        for err in random_attitude_errors(11, 1.0) {
             let numeric = err.omega.try_inverse().unwrap();
             let closed = omega_inverse(&err);
             assert!(
