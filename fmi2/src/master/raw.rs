@@ -16,8 +16,8 @@ use std::ptr;
 use std::sync::{Arc, Mutex};
 
 use crate::library::Library;
-use crate::master::parse_variables;
 pub use crate::master::Variable;
+use crate::master::{attr, parse_variables};
 use crate::sys;
 
 pub type Status = sys::fmi2Status;
@@ -287,13 +287,6 @@ pub struct RawFmu {
 unsafe impl Send for RawFmu {}
 // SAFETY: as above.
 unsafe impl Sync for RawFmu {}
-
-fn attr<'a>(tag: &'a str, name: &str) -> Option<&'a str> {
-    let key = format!(" {name}=\"");
-    let start = tag.find(&key)? + key.len();
-    let len = tag[start..].find('"')?;
-    Some(&tag[start..start + len])
-}
 
 fn starts_of(xml: &str) -> Vec<(u32, f64)> {
     xml.split("<ScalarVariable")
