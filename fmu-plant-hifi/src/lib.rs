@@ -16,7 +16,7 @@ use heli::hifi::{
     HiFiInputs, HiFiParams, HiFiPlant, HiFiState, HiFiVector, SensorParams, Sensors, HIFI_STATES,
 };
 use heli::plant::PlantState;
-use heli_plant_interface::ROWS;
+use heli_plant_interface::{derivative_rows, ROWS};
 use serde::{Deserialize, Serialize};
 
 const M: Option<&str> = Some("m");
@@ -27,43 +27,19 @@ const N: Option<&str> = Some("N");
 const S: Option<&str> = Some("s");
 const NONE: Option<&str> = None;
 
-// Value references of the states (outputs) and inputs the structure names.
-const V: [ValueReference; 3] = [203, 204, 205];
 /// der(v) depends on v (drag), R, the rotor inputs (when their lags are off),
 /// F_ext, the wind and the rotor states.
 const DV_DEPS: [ValueReference; 26] = [
     203, 204, 205, 206, 207, 208, 209, 210, 211, 212, 213, 214, 100, 101, 102, 103, 104, 105, 106,
     110, 111, 112, 222, 223, 224, 225,
 ];
-/// der(R) depends on R and ω.
-const DR_DEPS: [ValueReference; 12] = [206, 207, 208, 209, 210, 211, 212, 213, 214, 215, 216, 217];
 /// der(ω) depends on ω, the rotor inputs and states and τ_ext.
 const DW_DEPS: [ValueReference; 14] = [
     215, 216, 217, 100, 101, 102, 103, 107, 108, 109, 222, 223, 224, 225,
 ];
 
 /// der(x) of HeliPlant's 18 states (der(v), der(ω) with the dependencies above).
-#[rustfmt::skip]
-const DERIVATIVES: [Variable; 18] = [
-    Variable::derivative(300, "der(p_x)", 200, MPS, "derivative of p_x", &[V[0]]),
-    Variable::derivative(301, "der(p_y)", 201, MPS, "derivative of p_y", &[V[1]]),
-    Variable::derivative(302, "der(p_z)", 202, MPS, "derivative of p_z", &[V[2]]),
-    Variable::derivative(303, "der(v_x)", 203, Some("m/s2"), "derivative of v_x", &DV_DEPS),
-    Variable::derivative(304, "der(v_y)", 204, Some("m/s2"), "derivative of v_y", &DV_DEPS),
-    Variable::derivative(305, "der(v_z)", 205, Some("m/s2"), "derivative of v_z", &DV_DEPS),
-    Variable::derivative(306, "der(R_11)", 206, Some("1/s"), "derivative of R_11", &DR_DEPS),
-    Variable::derivative(307, "der(R_12)", 207, Some("1/s"), "derivative of R_12", &DR_DEPS),
-    Variable::derivative(308, "der(R_13)", 208, Some("1/s"), "derivative of R_13", &DR_DEPS),
-    Variable::derivative(309, "der(R_21)", 209, Some("1/s"), "derivative of R_21", &DR_DEPS),
-    Variable::derivative(310, "der(R_22)", 210, Some("1/s"), "derivative of R_22", &DR_DEPS),
-    Variable::derivative(311, "der(R_23)", 211, Some("1/s"), "derivative of R_23", &DR_DEPS),
-    Variable::derivative(312, "der(R_31)", 212, Some("1/s"), "derivative of R_31", &DR_DEPS),
-    Variable::derivative(313, "der(R_32)", 213, Some("1/s"), "derivative of R_32", &DR_DEPS),
-    Variable::derivative(314, "der(R_33)", 214, Some("1/s"), "derivative of R_33", &DR_DEPS),
-    Variable::derivative(315, "der(omega_x)", 215, Some("rad/s2"), "derivative of omega_x", &DW_DEPS),
-    Variable::derivative(316, "der(omega_y)", 216, Some("rad/s2"), "derivative of omega_y", &DW_DEPS),
-    Variable::derivative(317, "der(omega_z)", 217, Some("rad/s2"), "derivative of omega_z", &DW_DEPS),
-];
+const DERIVATIVES: [Variable; 18] = derivative_rows(&DV_DEPS, &DW_DEPS);
 
 /// HeliPlant.fmu's 80 rows: the plant interface, then the derivatives.
 const COMMON: [Variable; 80] = concat_rows(ROWS, DERIVATIVES);

@@ -7,42 +7,18 @@ use fmi2_layer::model::{Model, ModelError, ModelInfo, ValueReference, Variable};
 use fmi2_layer::rows::concat_rows;
 use heli::plant::{Plant, PlantInputs, PlantState, PLANT_STATES};
 use heli::PlantParams;
-use heli_plant_interface::{output, slot, ROWS, V};
+use heli_plant_interface::{derivative_rows, output, slot, ROWS};
 use serde::{Deserialize, Serialize};
-
-const MPS: Option<&str> = Some("m/s");
 
 /// der(v) depends on R, the rotor inputs and F_ext.
 const DV_DEPS: [ValueReference; 16] = [
     206, 207, 208, 209, 210, 211, 212, 213, 214, 100, 101, 102, 103, 104, 105, 106,
 ];
-/// der(R) depends on R and ω.
-const DR_DEPS: [ValueReference; 12] = [206, 207, 208, 209, 210, 211, 212, 213, 214, 215, 216, 217];
 /// der(ω) depends on ω, the rotor inputs and τ_ext.
 const DW_DEPS: [ValueReference; 10] = [215, 216, 217, 100, 101, 102, 103, 107, 108, 109];
 
 /// der(x) of the 18 states p, v, R, ω.
-#[rustfmt::skip]
-const DERIVATIVES: [Variable; 18] = [
-    Variable::derivative(300, "der(p_x)", 200, MPS, "derivative of p_x", &[V[0]]),
-    Variable::derivative(301, "der(p_y)", 201, MPS, "derivative of p_y", &[V[1]]),
-    Variable::derivative(302, "der(p_z)", 202, MPS, "derivative of p_z", &[V[2]]),
-    Variable::derivative(303, "der(v_x)", 203, Some("m/s2"), "derivative of v_x", &DV_DEPS),
-    Variable::derivative(304, "der(v_y)", 204, Some("m/s2"), "derivative of v_y", &DV_DEPS),
-    Variable::derivative(305, "der(v_z)", 205, Some("m/s2"), "derivative of v_z", &DV_DEPS),
-    Variable::derivative(306, "der(R_11)", 206, Some("1/s"), "derivative of R_11", &DR_DEPS),
-    Variable::derivative(307, "der(R_12)", 207, Some("1/s"), "derivative of R_12", &DR_DEPS),
-    Variable::derivative(308, "der(R_13)", 208, Some("1/s"), "derivative of R_13", &DR_DEPS),
-    Variable::derivative(309, "der(R_21)", 209, Some("1/s"), "derivative of R_21", &DR_DEPS),
-    Variable::derivative(310, "der(R_22)", 210, Some("1/s"), "derivative of R_22", &DR_DEPS),
-    Variable::derivative(311, "der(R_23)", 211, Some("1/s"), "derivative of R_23", &DR_DEPS),
-    Variable::derivative(312, "der(R_31)", 212, Some("1/s"), "derivative of R_31", &DR_DEPS),
-    Variable::derivative(313, "der(R_32)", 213, Some("1/s"), "derivative of R_32", &DR_DEPS),
-    Variable::derivative(314, "der(R_33)", 214, Some("1/s"), "derivative of R_33", &DR_DEPS),
-    Variable::derivative(315, "der(omega_x)", 215, Some("rad/s2"), "derivative of omega_x", &DW_DEPS),
-    Variable::derivative(316, "der(omega_y)", 216, Some("rad/s2"), "derivative of omega_y", &DW_DEPS),
-    Variable::derivative(317, "der(omega_z)", 217, Some("rad/s2"), "derivative of omega_z", &DW_DEPS),
-];
+const DERIVATIVES: [Variable; 18] = derivative_rows(&DV_DEPS, &DW_DEPS);
 
 const TABLE: [Variable; 80] = concat_rows(ROWS, DERIVATIVES);
 /// The table: the plant interface's rows, then the derivatives.

@@ -90,6 +90,39 @@ pub const ROWS: [Variable; 62] = [
     Variable::output(221, "mass", Some("kg"), "current mass (after the mass drop m (1 - mass_drop_fraction))", &[]),
 ];
 
+/// der(R) depends on R and ω (in every plant).
+const DR_DEPS: [ValueReference; 12] = [206, 207, 208, 209, 210, 211, 212, 213, 214, 215, 216, 217];
+
+/// The derivative rows 300–317 of the 18 states p, v, R, ω (their order is
+/// the order of the continuous states). der(p) depends on v and der(R) on R
+/// and ω; what der(v) and der(ω) depend on is the plant's.
+#[rustfmt::skip]
+pub const fn derivative_rows(
+    dv_deps: &'static [ValueReference],
+    dw_deps: &'static [ValueReference],
+) -> [Variable; 18] {
+    [
+        Variable::derivative(300, "der(p_x)", 200, MPS, "derivative of p_x", &[V[0]]),
+        Variable::derivative(301, "der(p_y)", 201, MPS, "derivative of p_y", &[V[1]]),
+        Variable::derivative(302, "der(p_z)", 202, MPS, "derivative of p_z", &[V[2]]),
+        Variable::derivative(303, "der(v_x)", 203, Some("m/s2"), "derivative of v_x", dv_deps),
+        Variable::derivative(304, "der(v_y)", 204, Some("m/s2"), "derivative of v_y", dv_deps),
+        Variable::derivative(305, "der(v_z)", 205, Some("m/s2"), "derivative of v_z", dv_deps),
+        Variable::derivative(306, "der(R_11)", 206, Some("1/s"), "derivative of R_11", &DR_DEPS),
+        Variable::derivative(307, "der(R_12)", 207, Some("1/s"), "derivative of R_12", &DR_DEPS),
+        Variable::derivative(308, "der(R_13)", 208, Some("1/s"), "derivative of R_13", &DR_DEPS),
+        Variable::derivative(309, "der(R_21)", 209, Some("1/s"), "derivative of R_21", &DR_DEPS),
+        Variable::derivative(310, "der(R_22)", 210, Some("1/s"), "derivative of R_22", &DR_DEPS),
+        Variable::derivative(311, "der(R_23)", 211, Some("1/s"), "derivative of R_23", &DR_DEPS),
+        Variable::derivative(312, "der(R_31)", 212, Some("1/s"), "derivative of R_31", &DR_DEPS),
+        Variable::derivative(313, "der(R_32)", 213, Some("1/s"), "derivative of R_32", &DR_DEPS),
+        Variable::derivative(314, "der(R_33)", 214, Some("1/s"), "derivative of R_33", &DR_DEPS),
+        Variable::derivative(315, "der(omega_x)", 215, Some("rad/s2"), "derivative of omega_x", dw_deps),
+        Variable::derivative(316, "der(omega_y)", 216, Some("rad/s2"), "derivative of omega_y", dw_deps),
+        Variable::derivative(317, "der(omega_z)", 217, Some("rad/s2"), "derivative of omega_z", dw_deps),
+    ]
+}
+
 /// The parameter or input of the plant interface stored under `vr`.
 /// Parameters (below `FIRST_INPUT_VR`) and inputs are two dense matches: one
 /// match over both compiled to a chain of range tests for the inputs.
