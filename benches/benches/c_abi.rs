@@ -85,34 +85,28 @@ fn controller_step(c: &mut Criterion, ctl_fmu: &Fmu, plant_fmu: &Fmu) {
     ctl.do_step(0.0, H); // arms the command filter
     let start = saved(&ctl);
     let coupled = &c_out[..CONTROLLER_TO_PLANT];
-    c.bench_function("c_abi/controller getReal 4 outputs + doStep 1ms", |b| {
-        b.iter_custom(|iters| {
-            common::chunked(
-                iters,
-                CHUNK,
-                &mut u,
-                |_| ctl.set_state(&start),
-                |u, k| {
-                    ctl.get_real(coupled, u);
-                    ctl.do_step(H * (k + 1) as f64, H);
-                },
-            )
-        })
-    });
-    c.bench_function("c_abi/controller getReal all outputs + doStep 1ms", |b| {
-        b.iter_custom(|iters| {
-            common::chunked(
-                iters,
-                CHUNK,
-                &mut u,
-                |_| ctl.set_state(&start),
-                |u, k| {
-                    ctl.get_real(&c_out, u);
-                    ctl.do_step(H * (k + 1) as f64, H);
-                },
-            )
-        })
-    });
+    for (name, outputs) in [
+        ("c_abi/controller getReal 4 outputs + doStep 1ms", coupled),
+        (
+            "c_abi/controller getReal all outputs + doStep 1ms",
+            &c_out[..],
+        ),
+    ] {
+        c.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                common::chunked(
+                    iters,
+                    CHUNK,
+                    &mut u,
+                    |_| ctl.set_state(&start),
+                    |u, k| {
+                        ctl.get_real(outputs, u);
+                        ctl.do_step(H * (k + 1) as f64, H);
+                    },
+                )
+            })
+        });
+    }
     ctl.free_state(start);
 
     // Plant doStep at 1 ms with the controller's first command held.
