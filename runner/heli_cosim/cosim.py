@@ -14,12 +14,12 @@ import numpy as np
 
 from .fmus import (
     Coupling,
-    Instance,
     Recorder,
     RunnerError,
     Setup,
     apply_assignments,
     default_experiment,
+    instance_pair,
     prepare,
 )
 from .progress import Progress
@@ -157,16 +157,9 @@ def run_cosim(
     if setup is None:
         setup = prepare(controller, plant, params)
     start, stop, step = experiment_times(setup, start_time, stop_time, step)
-    ci = Instance(setup.controller, "cs", logging_on)
-    pi = None
-    try:
-        pi = Instance(setup.plant, "cs", logging_on)
+    with instance_pair(setup, "cs", logging_on) as (ctrl, plant_fmu):
         with Progress(start, stop, enabled=progress) as bar:
-            return cosim_instances(ci.fmu, pi.fmu, setup, start, stop, step, output_interval, bar)
-    finally:
-        if pi is not None:
-            pi.close(terminate=True)
-        ci.close(terminate=True)
+            return cosim_instances(ctrl, plant_fmu, setup, start, stop, step, output_interval, bar)
 
 
 def experiment_times(setup: Setup, start_time=None, stop_time=None, step=None):

@@ -9,6 +9,7 @@ without a built FMU.
 from __future__ import annotations
 
 import shutil
+from contextlib import contextmanager
 from ctypes import POINTER, c_double, c_uint
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Sequence
@@ -531,3 +532,18 @@ class Instance:
                 pass
         finally:
             shutil.rmtree(self.dir, ignore_errors=True)
+
+
+@contextmanager
+def instance_pair(setup: Setup, kind: str, logging_on: bool = False):
+    """The controller and plant instances of `setup` ("cs" or "me"), both
+    terminated and freed on exit, also when the second fails to load."""
+    ci = Instance(setup.controller, kind, logging_on)
+    pi = None
+    try:
+        pi = Instance(setup.plant, kind, logging_on)
+        yield ci.fmu, pi.fmu
+    finally:
+        if pi is not None:
+            pi.close(terminate=True)
+        ci.close(terminate=True)

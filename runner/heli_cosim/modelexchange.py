@@ -17,7 +17,7 @@ from ctypes import POINTER, c_double
 import numpy as np
 
 from .cosim import experiment_times
-from .fmus import Coupling, Instance, Recorder, RunnerError, Setup, apply_assignments, prepare
+from .fmus import Coupling, Recorder, RunnerError, Setup, apply_assignments, instance_pair, prepare
 from .progress import Progress
 
 METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
@@ -275,15 +275,8 @@ def run_model_exchange(
     if setup is None:
         setup = prepare(controller, plant, params)
     start, stop, _ = experiment_times(setup, start_time, stop_time, None)
-    ci = Instance(setup.controller, "me", logging_on)
-    pi = None
-    try:
-        pi = Instance(setup.plant, "me", logging_on)
+    with instance_pair(setup, "me", logging_on) as (ctrl, plant_fmu):
         with Progress(start, stop, enabled=progress) as bar:
             return me_instances(
-                ci.fmu, pi.fmu, setup, start, stop, output_interval, rtol, atol, method, max_step, bar, stats
+                ctrl, plant_fmu, setup, start, stop, output_interval, rtol, atol, method, max_step, bar, stats
             )
-    finally:
-        if pi is not None:
-            pi.close(terminate=True)
-        ci.close(terminate=True)
