@@ -99,8 +99,9 @@ pub enum FmuType {
     CoSimulation,
 }
 
-/// Relative tolerance on time comparisons.
-fn time_eps(t: f64) -> f64 {
+/// Tolerance on time comparisons: fmi2DoStep accepts a communication point
+/// within this of the FMU time (masters compute k·h, the FMU sums steps).
+pub fn time_eps(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0)
 }
 

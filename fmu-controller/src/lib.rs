@@ -3,9 +3,9 @@
 //! Co-Simulation and Model Exchange FMU. This crate is the variable table and
 //! the `Model` impl over `heli::Controller`; the FMI layer does the rest.
 
+use fmi2_layer::instance::time_eps;
 use fmi2_layer::model::{Model, ModelError, ModelInfo, ValueReference, Variable};
 use heli::controller::{ControlOutput, ControllerState, ControllerVector, CONTROLLER_STATES};
-use heli::integrator::time_eps;
 use heli::{Controller, ControllerParams, Measurement, RefPoint, ReferenceKind};
 use serde::{Deserialize, Serialize};
 
@@ -399,8 +399,8 @@ impl Model for ControllerModel {
         // The outputs read at t already hold the first RK4 stage. The master's
         // t is a k·h of its own, this FMU's time a sum of steps: they differ by
         // an ulp in a third of the steps at h = 1 ms, which must not cost a
-        // second evaluation of the law (the layer has checked t against the
-        // FMU time to `time_eps`).
+        // second evaluation of the law (the layer has checked t against its
+        // own time to `time_eps`; this FMU's time follows it).
         let rate_at_t = self
             .outputs
             .as_ref()
