@@ -801,7 +801,10 @@ impl Controller {
         external: &RefPoint,
         rate_at_t: Option<&ControllerState>,
     ) -> Result<(), HeliError> {
-        check_rotation(&meas.r)?;
+        if rate_at_t.is_none() {
+            // With `rate_at_t`, `evaluate` has checked this measurement.
+            check_rotation(&meas.r)?;
+        }
         let before = (self.state, self.figure_eight, self.filter_armed);
         if !self.filter_armed {
             self.state = self.effective_state(t, meas, external);
