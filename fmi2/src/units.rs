@@ -24,6 +24,21 @@ const fn si(name: &'static str, kg: i32, m: i32, s: i32, rad: i32) -> Unit {
     }
 }
 
+/// The units most rows name, as the `unit` argument of the row constructors
+/// (`crate::rows`), so the FMU tables read one line per variable.
+pub mod short {
+    pub const M: Option<&str> = Some("m");
+    pub const MPS: Option<&str> = Some("m/s");
+    pub const MPS2: Option<&str> = Some("m/s2");
+    pub const RAD: Option<&str> = Some("rad");
+    pub const RPS: Option<&str> = Some("rad/s");
+    pub const N: Option<&str> = Some("N");
+    pub const NM: Option<&str> = Some("N.m");
+    pub const S: Option<&str> = Some("s");
+    /// No unit (dimensionless or non-integer exponents).
+    pub const NONE: Option<&str> = None;
+}
+
 /// Every unit the layer can declare. A table naming a unit not listed here is
 /// rejected when the modelDescription.xml is generated.
 pub const CATALOGUE: &[Unit] = &[

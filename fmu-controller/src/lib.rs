@@ -5,18 +5,10 @@
 
 use fmi2_layer::instance::time_eps;
 use fmi2_layer::model::{Model, ModelError, ModelInfo, ValueReference, Variable};
+use fmi2_layer::units::short::{M, MPS, MPS2, N, NM, NONE, RAD, RPS};
 use heli::controller::{ControlOutput, ControllerState, ControllerVector, CONTROLLER_STATES};
 use heli::{Controller, ControllerParams, Measurement, RefPoint, ReferenceKind};
 use serde::{Deserialize, Serialize};
-
-const M: Option<&str> = Some("m");
-const MPS: Option<&str> = Some("m/s");
-const MPS2: Option<&str> = Some("m/s2");
-const RPS: Option<&str> = Some("rad/s");
-const N: Option<&str> = Some("N");
-const NM: Option<&str> = Some("N.m");
-const RAD: Option<&str> = Some("rad");
-const NONE: Option<&str> = None;
 
 /// Every input and internal state: what the outputs (direct feedthrough) and
 /// the derivatives may depend on.

@@ -12,20 +12,13 @@
 
 use fmi2_layer::model::{Model, ModelError, ModelInfo, ValueReference, Variable};
 use fmi2_layer::rows::concat_rows;
+use fmi2_layer::units::short::{M, MPS, N, NONE, RAD, RPS, S};
 use heli::hifi::{
     HiFiInputs, HiFiParams, HiFiPlant, HiFiState, HiFiVector, SensorParams, Sensors, HIFI_STATES,
 };
 use heli::plant::PlantState;
 use heli_plant_interface::{derivative_rows, ROWS};
 use serde::{Deserialize, Serialize};
-
-const M: Option<&str> = Some("m");
-const MPS: Option<&str> = Some("m/s");
-const RAD: Option<&str> = Some("rad");
-const RPS: Option<&str> = Some("rad/s");
-const N: Option<&str> = Some("N");
-const S: Option<&str> = Some("s");
-const NONE: Option<&str> = None;
 
 /// der(v) depends on v (drag), R, the rotor inputs (when their lags are off),
 /// F_ext, the wind and the rotor states.

@@ -6,16 +6,9 @@
 //! depend on it.
 
 use fmi2_layer::model::{ValueReference, Variable};
+use fmi2_layer::units::short::{M, MPS, N, NM, NONE, RAD, RPS};
 use heli::plant::{PlantInputs, PlantState};
 use heli::PlantParams;
-
-const M: Option<&str> = Some("m");
-const MPS: Option<&str> = Some("m/s");
-const RAD: Option<&str> = Some("rad");
-const RPS: Option<&str> = Some("rad/s");
-const N: Option<&str> = Some("N");
-const NM: Option<&str> = Some("N.m");
-const NONE: Option<&str> = None;
 
 /// Value references of the velocity and rotation outputs (states in ME).
 pub const V: [ValueReference; 3] = [203, 204, 205];
