@@ -416,48 +416,61 @@ impl<M: Model> Instance<M> {
     /// fmi2SetReal: the whole array is validated first, then applied, so a
     /// rejected call changes nothing.
     pub fn set_real(&mut self, vrs: &[ValueReference], values: &[f64]) -> Status {
-        const F: &str = "fmi2SetReal";
-        for (&vr, &x) in vrs.iter().zip(values) {
-            let v = match self.var(F, vr, VarType::Real) {
-                Ok(v) => v,
-                Err(s) => return s,
-            };
-            if let Err(s) = self.check_set(F, v, x) {
-                return s;
-            }
-            if v.var.causality != Causality::Input {
-                if let Err(e) = self.model.check_real(vr, x) {
-                    return self.model_error(F, &e);
-                }
-            }
-        }
-        for (&vr, &x) in vrs.iter().zip(values) {
-            if let Err(e) = self.model.set_real(vr, x) {
-                return self.model_error(F, &e);
-            }
-        }
-        OK
+        self.set_values(
+            "fmi2SetReal",
+            VarType::Real,
+            vrs,
+            values,
+            |x| x,
+            M::check_real,
+            M::set_real,
+        )
     }
 
     pub fn set_integer(&mut self, vrs: &[ValueReference], values: &[i32]) -> Status {
-        const F: &str = "fmi2SetInteger";
+        self.set_values(
+            "fmi2SetInteger",
+            VarType::Integer,
+            vrs,
+            values,
+            |x| x as f64,
+            M::check_integer,
+            M::set_integer,
+        )
+    }
+
+    /// fmi2SetReal/fmi2SetInteger: each element checked by the layer (type,
+    /// state, finite, min/max) and, unless an input, by the model; then all
+    /// of them written.
+    #[inline]
+    #[allow(clippy::too_many_arguments)]
+    fn set_values<T: Copy>(
+        &mut self,
+        function: &str,
+        ty: VarType,
+        vrs: &[ValueReference],
+        values: &[T],
+        as_f64: impl Fn(T) -> f64,
+        check: impl Fn(&M, ValueReference, T) -> Result<(), ModelError>,
+        set: impl Fn(&mut M, ValueReference, T) -> Result<(), ModelError>,
+    ) -> Status {
         for (&vr, &x) in vrs.iter().zip(values) {
-            let v = match self.var(F, vr, VarType::Integer) {
-                Ok(v) => v,
+            let row = match self.var(function, vr, ty) {
+                Ok(row) => row,
                 Err(s) => return s,
             };
-            if let Err(s) = self.check_set(F, v, x as f64) {
+            if let Err(s) = self.check_set(function, row, as_f64(x)) {
                 return s;
             }
-            if v.var.causality != Causality::Input {
-                if let Err(e) = self.model.check_integer(vr, x) {
-                    return self.model_error(F, &e);
+            if row.var.causality != Causality::Input {
+                if let Err(e) = check(&self.model, vr, x) {
+                    return self.model_error(function, &e);
                 }
             }
         }
         for (&vr, &x) in vrs.iter().zip(values) {
-            if let Err(e) = self.model.set_integer(vr, x) {
-                return self.model_error(F, &e);
+            if let Err(e) = set(&mut self.model, vr, x) {
+                return self.model_error(function, &e);
             }
         }
         OK
