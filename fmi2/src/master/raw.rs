@@ -825,6 +825,7 @@ impl RawInstance<'_> {
         unsafe { (self.fmu.f.reset)(self.c) }
     }
 
+    #[inline]
     pub fn get_real_raw(&self, vr: Option<&[u32]>, n: usize, mut v: Option<&mut [f64]>) -> Status {
         let (a, b) = (ptr_of(&vr, n), mut_ptr_of(&mut v, n));
         // SAFETY: see the impl comment.
@@ -860,6 +861,7 @@ impl RawInstance<'_> {
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.get_string)(self.c, a, n, b) }
     }
+    #[inline]
     pub fn set_real_raw(&self, vr: Option<&[u32]>, n: usize, v: Option<&[f64]>) -> Status {
         let (a, b) = (ptr_of(&vr, n), ptr_of(&v, n));
         // SAFETY: see the impl comment.
@@ -1068,6 +1070,7 @@ impl RawInstance<'_> {
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.get_real_output_derivatives)(self.c, a, n, b, d) }
     }
+    #[inline]
     pub fn do_step(&self, t: f64, h: f64) -> Status {
         // SAFETY: see the impl comment.
         unsafe { (self.fmu.f.do_step)(self.c, t, h, 1) }
