@@ -105,6 +105,43 @@ pub fn time_eps(t: f64) -> f64 {
     1e-9 * t.abs().max(1.0)
 }
 
+/// The longest value-reference array [`CheckedRefs`] remembers.
+pub const CHECKED_REFS_MAX: usize = 32;
+
+/// The value-reference array of the last get or set that passed the layer's
+/// per-element checks of everything that depends on the value reference only
+/// (known, of the right type and, for a set, an input without min and max).
+/// Masters pass the same array every step; when it comes again, those
+/// checks are one comparison of the arrays.
+#[derive(Clone, Copy)]
+struct CheckedRefs {
+    len: usize,
+    vrs: [ValueReference; CHECKED_REFS_MAX],
+    /// For a set: the states in which all of them may be set.
+    settable_in: u8,
+}
+
+impl CheckedRefs {
+    const EMPTY: CheckedRefs = CheckedRefs {
+        len: 0,
+        vrs: [0; CHECKED_REFS_MAX],
+        settable_in: 0,
+    };
+
+    #[inline]
+    fn holds(&self, vrs: &[ValueReference]) -> bool {
+        !vrs.is_empty() && self.vrs[..self.len] == *vrs
+    }
+
+    fn remember(&mut self, vrs: &[ValueReference], settable_in: u8) {
+        if vrs.len() <= CHECKED_REFS_MAX {
+            self.vrs[..vrs.len()].copy_from_slice(vrs);
+            self.len = vrs.len();
+            self.settable_in = settable_in;
+        }
+    }
+}
+
 /// One FMU instance.
 pub struct Instance<M: Model> {
     pub(crate) log: Logger,
@@ -117,6 +154,10 @@ pub struct Instance<M: Model> {
     pub(crate) model: M,
     /// FNV-1a-64 of the model's GUID, tags serialized FMU states.
     pub(crate) guid_hash: u64,
+    /// The last fmi2GetReal array found to be all Real variables.
+    checked_get_real: CheckedRefs,
+    /// The last fmi2SetReal array found to be all plain Real inputs.
+    checked_set_real: CheckedRefs,
 }
 
 /// A fresh model with every applicable table start applied.
@@ -141,6 +182,20 @@ fn fresh_model<M: Model>() -> Result<M, String> {
     Ok(model)
 }
 
+/// If every one of `vrs` is a Real input without min and max: the states in
+/// which all of them may be set.
+fn plain_inputs_settable_in<M: Model>(vrs: &[ValueReference]) -> Option<u8> {
+    vrs.iter().try_fold(u8::MAX, |states, &vr| {
+        let row = table::lookup::<M>(vr)?;
+        let v = row.var;
+        let plain = v.var_type == VarType::Real
+            && v.causality == Causality::Input
+            && v.min.is_none()
+            && v.max.is_none();
+        plain.then_some(states & row.settable_in)
+    })
+}
+
 impl<M: Model> Instance<M> {
     /// A just-instantiated instance (fmi2Instantiate after its argument checks).
     pub fn new(log: Logger, fmu_type: FmuType, guid_hash: u64) -> Result<Self, (Logger, String)> {
@@ -155,6 +210,8 @@ impl<M: Model> Instance<M> {
                 tolerance: None,
                 model,
                 guid_hash,
+                checked_get_real: CheckedRefs::EMPTY,
+                checked_set_real: CheckedRefs::EMPTY,
             }),
             Err(msg) => Err((log, msg)),
         }
@@ -384,6 +441,24 @@ impl<M: Model> Instance<M> {
     /// written, the rest are left as they were; a non-finite model value is
     /// never handed out.
     pub fn get_real(&mut self, vrs: &[ValueReference], values: &mut [f64]) -> Status {
+        if self.checked_get_real.holds(vrs) {
+            for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
+                match self.model.get_real(vr) {
+                    Ok(x) if x.is_finite() => *out = x,
+                    _ => return self.get_real_checked(vrs, values),
+                }
+            }
+            return OK;
+        }
+        let status = self.get_real_checked(vrs, values);
+        if status == OK {
+            self.checked_get_real.remember(vrs, 0);
+        }
+        status
+    }
+
+    /// fmi2GetReal with every element checked (and the error logged).
+    fn get_real_checked(&mut self, vrs: &[ValueReference], values: &mut [f64]) -> Status {
         const F: &str = "fmi2GetReal";
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
             let row = match self.var(F, vr, VarType::Real) {
@@ -416,7 +491,22 @@ impl<M: Model> Instance<M> {
     /// fmi2SetReal: the whole array is validated first, then applied, so a
     /// rejected call changes nothing.
     pub fn set_real(&mut self, vrs: &[ValueReference], values: &[f64]) -> Status {
-        self.set_values(
+        let known = &self.checked_set_real;
+        if known.holds(vrs)
+            && known.settable_in & self.state.bit() != 0
+            && values.len() == vrs.len()
+            && values.iter().all(|x| x.is_finite())
+        {
+            // The same plain inputs as last time, settable now, finite values:
+            // every check passes.
+            for (&vr, &x) in vrs.iter().zip(values) {
+                if let Err(e) = self.model.set_real(vr, x) {
+                    return self.model_error("fmi2SetReal", &e);
+                }
+            }
+            return OK;
+        }
+        let status = self.set_values(
             "fmi2SetReal",
             VarType::Real,
             vrs,
@@ -424,7 +514,13 @@ impl<M: Model> Instance<M> {
             |x| x,
             M::check_real,
             M::set_real,
-        )
+        );
+        if status == OK {
+            if let Some(settable_in) = plain_inputs_settable_in::<M>(vrs) {
+                self.checked_set_real.remember(vrs, settable_in);
+            }
+        }
+        status
     }
 
     pub fn set_integer(&mut self, vrs: &[ValueReference], values: &[i32]) -> Status {

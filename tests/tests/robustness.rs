@@ -587,6 +587,55 @@ fn non_finite_inputs_are_rejected_and_change_nothing() {
 }
 
 #[test]
+fn a_repeated_array_is_checked_as_fully_as_a_new_one() {
+    // The layer remembers the last array that passed its per-reference
+    // checks; the same array again must still be refused for bad values, and
+    // a different one goes through every check.
+    for (id, fmu) in both() {
+        let inst = in_state(&fmu, id, CS, St::StepComplete);
+        let inputs = fmu.vrs("input");
+        let outputs = fmu.vrs("output");
+        let mut held = vec![0.0; inputs.len()];
+        let mut out = vec![0.0; outputs.len()];
+        for _ in 0..3 {
+            assert_eq!(inst.get_real(&inputs, &mut held), OK, "{id}");
+            assert_eq!(inst.set_real(&inputs, &held), OK, "{id}");
+            assert_eq!(inst.get_real(&outputs, &mut out), OK, "{id}");
+        }
+        for (i, bad) in [(0, f64::NAN), (inputs.len() - 1, f64::INFINITY)] {
+            let mut v = held.clone();
+            v[i] = bad;
+            rejected(&inst, inst.set_real(&inputs, &v), "is not finite");
+            let mut now = vec![0.0; inputs.len()];
+            assert_eq!(inst.get_real(&inputs, &mut now), OK);
+            assert_eq!(now, held, "{id}: a refused set changed nothing");
+        }
+        // One more element: a parameter (not settable now) or an unknown vr.
+        let parameter = fmu.vrs("parameter")[0];
+        let mut longer = inputs.clone();
+        longer.push(parameter);
+        let mut v = held.clone();
+        v.push(1.0);
+        rejected(
+            &inst,
+            inst.set_real(&longer, &v),
+            &format!("(vr {parameter})"),
+        );
+        let mut shorter_then_unknown = outputs.clone();
+        *shorter_then_unknown.last_mut().unwrap() = 99_999;
+        rejected(
+            &inst,
+            inst.get_real(&shorter_then_unknown, &mut out),
+            "unknown value reference 99999",
+        );
+        // And the remembered arrays still work.
+        assert_eq!(inst.set_real(&inputs, &held), OK, "{id}");
+        assert_eq!(inst.get_real(&outputs, &mut out), OK, "{id}");
+        assert!(out.iter().all(|x| x.is_finite()));
+    }
+}
+
+#[test]
 fn invalid_parameters_are_rejected() {
     for (id, fmu) in both() {
         let inst = fmu.instantiate("params", CS);
