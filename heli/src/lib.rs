@@ -12,6 +12,7 @@ pub mod plant;
 pub mod sim;
 pub mod so3;
 pub mod tanh;
+mod tanh_grid;
 pub mod trajectory;
 
 pub use controller::{ControlOutput, Controller, ControllerState, Measurement};

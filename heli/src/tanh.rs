@@ -1,65 +1,56 @@
 //! tanh for the control law's 12 saturations per evaluation.
 //!
 //! libm's tanh goes through expm1 and was 27 % of the closed loop's time
-//! (BENCHMARKS.md). This one is as accurate (at most 1.05 ulp from the exact
-//! value over a 140 000-point sweep, libm 2.07 ulp on the same points;
-//! `scripts/tanh_pade.py`) and inlines:
+//! (BENCHMARKS.md). This one calls nothing, has no branch on the argument
+//! and is more accurate than libm's: at most 1.28 ulp from the exact value
+//! over a 140 000-point sweep, libm 2.07 ulp on the same points
+//! (`python3 scripts/tanh.py`, which also generates the table).
 //!
-//! - |x| < 1: the [9/10] Padé approximant at 0, i.e. Lambert's continued
-//!   fraction tanh x = x / (1 + x²/(3 + x²/(5 + … x²/19))) multiplied out.
-//!   Its truncation error is below 6.5e-20 relative on [0, 1]. It is written
-//!   as x + x z S(z)/M(z) (z = x²) so that the rounding of the correction term,
-//!   at most a quarter of the value, is damped.
-//! - 1 ≤ |x| < 22: 1 − 2/(e^{2|x|} + 1), no cancellation there.
-//! - |x| ≥ 22: ±1 (2/(e^{44} + 1) is below half an ulp of 1).
+//! With a = |x| clamped to 22 (from there on tanh rounds to 1) and k/16 the
+//! grid point nearest a, the addition formula gives
+//! tanh(k/16 + r) = T + (1 − T²) tanh r / (1 + T tanh r), T = tanh(k/16), where
+//! |r| ≤ 1/32, so tanh r is its Taylor series to r⁹ (the next term is below
+//! 1e-17 of r). The table holds T as a double plus its remainder, and 1 − T²
+//! on its own, so the correction term carries no cancellation; at k = 0 the
+//! formula is the series itself. It never steps down across a grid boundary
+//! (checked 300 ulp either side of each).
 
-/// S(z) = (N(z) − M(z))/z of the Padé approximant, ascending powers.
-const S: [f64; 5] = [
-    -1.0 / 3.0,
-    -7.0 / 285.0,
-    -1.0 / 2261.0,
-    -2.0 / 915_705.0,
-    -1.0 / 654_729_075.0,
-];
-
-/// M(z), the approximant's denominator, ascending powers.
-const M: [f64; 6] = [
-    1.0,
-    9.0 / 19.0,
-    28.0 / 969.0,
-    7.0 / 14_535.0,
-    1.0 / 440_895.0,
-    1.0 / 654_729_075.0,
-];
-
-/// Below this |x| the rational form is used, above it the exponential one.
-const RATIONAL_LIMIT: f64 = 1.0;
+use crate::tanh_grid::GRID;
 
 /// From this |x| on, tanh x rounds to ±1.
 const SATURATION: f64 = 22.0;
+
+/// Grid points per unit of |x|.
+const PER_UNIT: f64 = 16.0;
+
+/// Taylor coefficients of r³, r⁵, r⁷, r⁹ in tanh r.
+const TAYLOR: [f64; 4] = [-1.0 / 3.0, 2.0 / 15.0, -17.0 / 315.0, 62.0 / 2835.0];
+
+/// 2⁵²: a·16 + 2⁵² holds round(a·16) in the low bits of its mantissa.
+const ROUND: f64 = 4_503_599_627_370_496.0;
 
 /// The hyperbolic tangent; odd, tanh(±0) = ±0, tanh(±∞) = ±1, NaN in, NaN out.
 #[inline]
 pub fn tanh(x: f64) -> f64 {
     let a = x.abs();
-    let t = if a < RATIONAL_LIMIT {
-        let z = a * a;
-        let s = S[0] + z * (S[1] + z * (S[2] + z * (S[3] + z * S[4])));
-        let m = M[0] + z * (M[1] + z * (M[2] + z * (M[3] + z * (M[4] + z * M[5]))));
-        a + a * (z * s / m)
-    } else if a < SATURATION {
-        1.0 - 2.0 / ((2.0 * a).exp() + 1.0)
-    } else if a.is_nan() {
-        return x;
-    } else {
-        1.0
-    };
-    t.copysign(x)
+    // NaN stays NaN here (the comparison fails) and below.
+    let a = if a > SATURATION { SATURATION } else { a };
+    let shifted = a * PER_UNIT + ROUND;
+    let k = ((shifted.to_bits() & 0xffff) as usize).min(GRID.len() - 1);
+    // Exact: k/16 is within a factor of two of a (or 0).
+    let r = a - (shifted - ROUND) * (1.0 / PER_UNIT);
+    let [t_k, t_k_remainder, one_minus_t_k2] = GRID[k];
+    let z = r * r;
+    // Estrin's scheme: the terms in parallel, a short dependency chain.
+    let p = (TAYLOR[0] + z * TAYLOR[1]) + (z * z) * (TAYLOR[2] + z * TAYLOR[3]);
+    let tanh_r = r + (r * z) * p;
+    (t_k + (t_k_remainder + one_minus_t_k2 * tanh_r / (1.0 + t_k * tanh_r))).copysign(x)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::tanh_grid::GRID;
 
     /// Distance in units of the last place of `reference`.
     fn ulps(value: f64, reference: f64) -> f64 {
@@ -125,8 +116,38 @@ mod tests {
             assert!(t >= prev, "not monotone at {x}");
             prev = t;
         }
-        // Across the switch between the two forms.
-        let below = f64::from_bits(RATIONAL_LIMIT.to_bits() - 1);
-        assert!(tanh(below) <= tanh(RATIONAL_LIMIT));
+    }
+
+    #[test]
+    fn never_steps_down_across_a_grid_boundary() {
+        // Either side of (k − 1/2)/16 the formula uses a different T.
+        for k in 1..GRID.len() {
+            let boundary = (k as f64 - 0.5) / PER_UNIT;
+            let mut x = f64::from_bits(boundary.to_bits() - 300);
+            let mut prev = tanh(x);
+            for _ in 0..600 {
+                x = f64::from_bits(x.to_bits() + 1);
+                let t = tanh(x);
+                assert!(t >= prev, "steps down at {x} (boundary {boundary})");
+                prev = t;
+            }
+        }
+    }
+
+    #[test]
+    fn is_the_rounded_table_value_on_the_grid() {
+        // At r = 0 the result is T rounded: the table's double, within 2 ulp
+        // of libm's; and 1 − T² agrees with T and its remainder,
+        // 1 − (T + δ)² ≈ (1 − T)(1 + T) − 2Tδ (1 − T is exact from T = 1/2 on).
+        for (k, [t, remainder, one_minus_t2]) in GRID.into_iter().enumerate() {
+            let x = k as f64 / PER_UNIT;
+            assert_eq!(tanh(x), t, "tanh({x})");
+            assert!(ulps(t, x.tanh()) <= 2.0, "row {k}");
+            let from_t = (1.0 - t) * (1.0 + t) - 2.0 * t * remainder;
+            assert!(
+                ulps(from_t, one_minus_t2) <= 2.0,
+                "row {k}: {from_t} vs {one_minus_t2}"
+            );
+        }
     }
 }
