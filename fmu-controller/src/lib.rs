@@ -8,6 +8,7 @@ use fmi2_layer::model::{Model, ModelError, ModelInfo, ValueReference, Variable};
 use fmi2_layer::units::short::{M, MPS, MPS2, N, NM, NONE, RAD, RPS};
 use heli::controller::{ControlOutput, ControllerState, ControllerVector, CONTROLLER_STATES};
 use heli::{Controller, ControllerParams, Measurement, RefPoint, ReferenceKind};
+use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// Every input and internal state: what the outputs (direct feedthrough) and
@@ -144,8 +145,8 @@ const POSITION_AND_FILTER: [ValueReference; 24] = [
 pub struct ControllerModel {
     params: ControllerParams,
     reference: i32,
-    meas: Measurement,
-    external: RefPoint,
+    /// The inputs by value reference − `FIRST_INPUT_VR`: a set is one store.
+    inputs: [f64; INPUTS],
     controller: Controller,
     time: f64,
     initialized: bool,
@@ -153,20 +154,16 @@ pub struct ControllerModel {
     outputs: Option<ControlOutput>,
 }
 
-/// The parameter or input stored under `vr`. Parameters (below
-/// `FIRST_INPUT_VR`) and inputs are two dense matches: one match over both
-/// compiled to a chain of range tests for the inputs, the hot path.
+/// The parameter or input stored under `vr`.
 #[inline]
 fn slot<'a>(
     params: &'a mut ControllerParams,
-    meas: &'a mut Measurement,
-    external: &'a mut RefPoint,
+    inputs: &'a mut [f64; INPUTS],
     vr: ValueReference,
 ) -> Option<&'a mut f64> {
-    if vr >= FIRST_INPUT_VR {
-        input_slot(meas, external, vr)
-    } else {
-        parameter_slot(params, vr)
+    match vr.checked_sub(FIRST_INPUT_VR) {
+        Some(i) => inputs.get_mut(i as usize),
+        None => parameter_slot(params, vr),
     }
 }
 
@@ -209,35 +206,33 @@ fn parameter_slot(params: &mut ControllerParams, vr: ValueReference) -> Option<&
     })
 }
 
-#[inline]
-fn input_slot<'a>(
-    meas: &'a mut Measurement,
-    external: &'a mut RefPoint,
-    vr: ValueReference,
-) -> Option<&'a mut f64> {
-    // The inputs come in threes (p, v, the rows of R, ω, the external p_c,
-    // ṗ_c, p̈_c): a match on the group, exact values only, is one jump table
-    // (range patterns become a chain of comparisons).
-    let i = vr.checked_sub(FIRST_INPUT_VR)? as usize;
-    let k = i % 3;
-    Some(match i / 3 {
-        0 => &mut meas.p[k],
-        1 => &mut meas.v[k],
-        // R_ij row-major
-        2 => &mut meas.r[(0, k)],
-        3 => &mut meas.r[(1, k)],
-        4 => &mut meas.r[(2, k)],
-        5 => &mut meas.omega[k],
-        6 => &mut external.p[k],
-        7 => &mut external.v[k],
-        8 => &mut external.a[k],
-        _ => return None,
-    })
+/// The measurement among the inputs (in the table's order: p, v, R row by
+/// row, ω).
+fn measurement(inputs: &[f64; INPUTS]) -> Measurement {
+    let i = inputs;
+    Measurement {
+        p: Vector3::new(i[0], i[1], i[2]),
+        v: Vector3::new(i[3], i[4], i[5]),
+        r: Matrix3::new(i[6], i[7], i[8], i[9], i[10], i[11], i[12], i[13], i[14]),
+        omega: Vector3::new(i[15], i[16], i[17]),
+    }
+}
+
+/// The external reference among the inputs (p_ref, v_ref, a_ref).
+fn external_reference(inputs: &[f64; INPUTS]) -> RefPoint {
+    let i = inputs;
+    RefPoint {
+        p: Vector3::new(i[18], i[19], i[20]),
+        v: Vector3::new(i[21], i[22], i[23]),
+        a: Vector3::new(i[24], i[25], i[26]),
+    }
 }
 
 const REFERENCE_VR: ValueReference = 50;
 /// Value references from here on are inputs, outputs, locals and derivatives.
 const FIRST_INPUT_VR: ValueReference = 100;
+/// The inputs are `FIRST_INPUT_VR` .. `FIRST_INPUT_VR + INPUTS`.
+const INPUTS: usize = 27;
 
 impl ControllerModel {
     fn unknown(vr: ValueReference) -> ModelError {
@@ -267,7 +262,11 @@ impl ControllerModel {
             self.sync_params()?;
             let out = self
                 .controller
-                .evaluate(self.time, &self.meas, &self.external)
+                .evaluate(
+                    self.time,
+                    &measurement(&self.inputs),
+                    &external_reference(&self.inputs),
+                )
                 .map_err(ModelError::from_display)?;
             self.outputs = Some(out);
         }
@@ -275,8 +274,11 @@ impl ControllerModel {
     }
 
     fn effective_state(&self) -> ControllerState {
-        self.controller
-            .effective_state(self.time, &self.meas, &self.external)
+        self.controller.effective_state(
+            self.time,
+            &measurement(&self.inputs),
+            &external_reference(&self.inputs),
+        )
     }
 }
 
@@ -302,8 +304,14 @@ impl Model for ControllerModel {
         ControllerModel {
             params,
             reference: params.reference.code(),
-            meas: Measurement::default(),
-            external: RefPoint::default(),
+            inputs: std::array::from_fn(|i| {
+                let vr = FIRST_INPUT_VR + i as ValueReference;
+                VARIABLES
+                    .iter()
+                    .find(|v| v.value_reference == vr)
+                    .and_then(|v| v.start)
+                    .expect("every input has a start")
+            }),
             controller: Controller::new(params, 0.0).expect("default parameters are valid"),
             time: 0.0,
             initialized: false,
@@ -312,7 +320,7 @@ impl Model for ControllerModel {
     }
 
     fn get_real(&mut self, vr: ValueReference) -> Result<f64, ModelError> {
-        if let Some(v) = slot(&mut self.params, &mut self.meas, &mut self.external, vr) {
+        if let Some(v) = slot(&mut self.params, &mut self.inputs, vr) {
             return Ok(*v);
         }
         let k = |base: ValueReference| (vr - base) as usize;
@@ -342,15 +350,14 @@ impl Model for ControllerModel {
     fn check_real(&self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
         // Only parameters come here (the layer checks inputs); their ranges
         // are checked on a copy.
-        let (mut params, mut meas, mut external) = (self.params, self.meas, self.external);
-        *slot(&mut params, &mut meas, &mut external, vr).ok_or_else(|| Self::unknown(vr))? = value;
+        let (mut params, mut inputs) = (self.params, self.inputs);
+        *slot(&mut params, &mut inputs, vr).ok_or_else(|| Self::unknown(vr))? = value;
         params.validate().map_err(ModelError::from_display)
     }
 
     #[inline]
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
-        *slot(&mut self.params, &mut self.meas, &mut self.external, vr)
-            .ok_or_else(|| Self::unknown(vr))? = value;
+        *slot(&mut self.params, &mut self.inputs, vr).ok_or_else(|| Self::unknown(vr))? = value;
         self.outputs = None;
         Ok(())
     }
@@ -400,7 +407,13 @@ impl Model for ControllerModel {
             .map(|out| out.state_rate);
         // A failed step leaves the controller as it was (the core's contract).
         self.controller
-            .do_step_from(t, h, &self.meas, &self.external, rate_at_t.as_ref())
+            .do_step_from(
+                t,
+                h,
+                &measurement(&self.inputs),
+                &external_reference(&self.inputs),
+                rate_at_t.as_ref(),
+            )
             .map_err(ModelError::from_display)?;
         self.time = t + h;
         self.outputs = None;
@@ -449,3 +462,33 @@ impl Model for ControllerModel {
 }
 
 fmi2_layer::export_fmu!(ControllerModel);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_input_array_covers_exactly_the_input_rows() {
+        use fmi2_layer::model::Causality;
+        let inputs: Vec<ValueReference> = VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+            .map(|v| v.value_reference)
+            .collect();
+        let expect: Vec<ValueReference> =
+            (FIRST_INPUT_VR..FIRST_INPUT_VR + INPUTS as ValueReference).collect();
+        assert_eq!(inputs, expect);
+        // And in the order `measurement` and `external_reference` read them.
+        let model = ControllerModel::new();
+        assert_eq!(measurement(&model.inputs), Measurement::default());
+        assert_eq!(external_reference(&model.inputs), RefPoint::default());
+        let names: Vec<&str> = VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+            .map(|v| v.name)
+            .collect();
+        assert_eq!(&names[6..9], ["R_11", "R_12", "R_13"]);
+        assert_eq!(&names[15..18], ["omega_x", "omega_y", "omega_z"]);
+        assert_eq!(&names[24..], ["a_ref_x", "a_ref_y", "a_ref_z"]);
+    }
+}
