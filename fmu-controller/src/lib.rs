@@ -273,6 +273,21 @@ impl ControllerModel {
         Ok(self.outputs.as_ref().expect("just computed"))
     }
 
+    /// Parameters, inputs, the filter states and the state derivatives.
+    #[inline(never)]
+    fn get_other_real(&mut self, vr: ValueReference) -> Result<f64, ModelError> {
+        if let Some(v) = slot(&mut self.params, &mut self.inputs, vr) {
+            return Ok(*v);
+        }
+        let k = |base: ValueReference| (vr - base) as usize;
+        match vr {
+            230..=232 => Ok(self.effective_state().x1[k(230)]),
+            233..=235 => Ok(self.effective_state().x2[k(233)]),
+            300..=311 => Ok(self.outputs()?.state_rate.to_vector()[k(300)]),
+            _ => Err(Self::unknown(vr)),
+        }
+    }
+
     fn effective_state(&self) -> ControllerState {
         self.controller.effective_state(
             self.time,
@@ -319,31 +334,41 @@ impl Model for ControllerModel {
         }
     }
 
+    // Inlined into fmi2GetReal's loop: the outputs, read every step, are one
+    // jump table on the cached law; the rest is out of line.
+    #[inline(always)]
     fn get_real(&mut self, vr: ValueReference) -> Result<f64, ModelError> {
-        if let Some(v) = slot(&mut self.params, &mut self.inputs, vr) {
-            return Ok(*v);
+        if !(200..=222).contains(&vr) {
+            return self.get_other_real(vr);
         }
-        let k = |base: ValueReference| (vr - base) as usize;
-        match vr {
-            230..=232 => return Ok(self.effective_state().x1[k(230)]),
-            233..=235 => return Ok(self.effective_state().x2[k(233)]),
-            _ => {}
+        if self.outputs.is_none() {
+            self.outputs()?;
         }
-        let out = self.outputs()?;
+        let out = self.outputs.as_ref().expect("just computed");
         Ok(match vr {
             200 => out.t_m,
             201 => out.t_t,
             202 => out.a_s,
             203 => out.b_s,
-            204..=206 => out.reference.p[k(204)],
-            207..=209 => out.p_e[k(207)],
-            210..=212 => out.e_r[k(210)],
+            204 => out.reference.p.x,
+            205 => out.reference.p.y,
+            206 => out.reference.p.z,
+            207 => out.p_e.x,
+            208 => out.p_e.y,
+            209 => out.p_e.z,
+            210 => out.e_r.x,
+            211 => out.e_r.y,
+            212 => out.e_r.z,
             213 => out.e_r.norm(),
-            214..=216 => out.sigma_hat[k(214)],
-            217..=219 => out.zeta_hat[k(217)],
-            220..=222 => out.u[k(220)],
-            300..=311 => out.state_rate.to_vector()[k(300)],
-            _ => return Err(Self::unknown(vr)),
+            214 => out.sigma_hat.x,
+            215 => out.sigma_hat.y,
+            216 => out.sigma_hat.z,
+            217 => out.zeta_hat.x,
+            218 => out.zeta_hat.y,
+            219 => out.zeta_hat.z,
+            220 => out.u.x,
+            221 => out.u.y,
+            _ => out.u.z,
         })
     }
 

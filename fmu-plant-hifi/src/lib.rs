@@ -262,7 +262,7 @@ impl Model for PlantHiFiModel {
         }
         self.sync_initial_state()?;
         let y = self.measured();
-        if let Some(out) = heli_plant_interface::output(y, self.plant.mass(), vr) {
+        if let Some(out) = heli_plant_interface::output(y, || self.plant.mass(), vr) {
             return Ok(out);
         }
         let (flap, thrust) = self.plant.rotor(&self.plant.state, &self.inputs.plant);

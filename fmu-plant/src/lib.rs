@@ -52,7 +52,7 @@ impl PlantModel {
         }
         self.sync_initial_state()?;
         let s = &self.plant.state;
-        if let Some(y) = output(s, self.plant.mass(), vr) {
+        if let Some(y) = output(s, || self.plant.mass(), vr) {
             return Ok(y);
         }
         match vr {
@@ -98,11 +98,12 @@ impl Model for PlantModel {
         }
     }
 
-    #[inline]
+    // Inlined into fmi2GetReal's loop: one jump table per output read.
+    #[inline(always)]
     fn get_real(&mut self, vr: ValueReference) -> Result<f64, ModelError> {
         // The outputs, read every step, first and without the rest inlined.
         if self.initialized {
-            if let Some(y) = output(&self.plant.state, self.plant.mass(), vr) {
+            if let Some(y) = output(&self.plant.state, || self.plant.mass(), vr) {
                 return Ok(y);
             }
         }

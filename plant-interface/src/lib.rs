@@ -9,6 +9,7 @@ use fmi2_layer::model::{ValueReference, Variable};
 use fmi2_layer::units::short::{M, MPS, N, NM, NONE, RAD, RPS};
 use heli::plant::{PlantInputs, PlantState};
 use heli::PlantParams;
+use nalgebra::Matrix3;
 
 /// Value references of the velocity and rotation outputs (states in ME).
 pub const V: [ValueReference; 3] = [203, 204, 205];
@@ -179,26 +180,43 @@ fn input_slot(inputs: &mut PlantInputs, vr: ValueReference) -> Option<&mut f64> 
     })
 }
 
+/// φ, θ or ψ (`k` = 0, 1, 2) of `r`; out of line, so that [`output`] stays
+/// small enough to inline into fmi2GetReal.
+#[inline(never)]
+fn euler_angle(r: &Matrix3<f64>, k: usize) -> f64 {
+    let (phi, theta, psi) = heli::so3::euler_zyx(r);
+    [phi, theta, psi][k]
+}
+
 /// The output `vr` (200–221) of a plant whose (measured) state is `y` and
-/// whose mass is `mass`. The outputs come in threes (p, v, the rows of R, ω,
-/// the Euler angles), so a match on the group, exact values only, is one jump
-/// table.
-#[inline]
-pub fn output(y: &PlantState, mass: f64, vr: ValueReference) -> Option<f64> {
-    let i = vr.checked_sub(200)? as usize;
-    let k = i % 3;
-    Some(match i / 3 {
-        0 => y.p[k],
-        1 => y.v[k],
-        2 => y.r[(0, k)],
-        3 => y.r[(1, k)],
-        4 => y.r[(2, k)],
-        5 => y.omega[k],
-        6 => {
-            let (phi, theta, psi) = heli::so3::euler_zyx(&y.r);
-            [phi, theta, psi][k]
-        }
-        7 if k == 0 => mass,
+/// whose mass is `mass()`. A match on exact values is one jump table, each
+/// arm one load (a range or a division by three would come first).
+#[inline(always)]
+pub fn output(y: &PlantState, mass: impl FnOnce() -> f64, vr: ValueReference) -> Option<f64> {
+    let r = &y.r;
+    Some(match vr {
+        200 => y.p.x,
+        201 => y.p.y,
+        202 => y.p.z,
+        203 => y.v.x,
+        204 => y.v.y,
+        205 => y.v.z,
+        206 => r[(0, 0)],
+        207 => r[(0, 1)],
+        208 => r[(0, 2)],
+        209 => r[(1, 0)],
+        210 => r[(1, 1)],
+        211 => r[(1, 2)],
+        212 => r[(2, 0)],
+        213 => r[(2, 1)],
+        214 => r[(2, 2)],
+        215 => y.omega.x,
+        216 => y.omega.y,
+        217 => y.omega.z,
+        218 => euler_angle(r, 0),
+        219 => euler_angle(r, 1),
+        220 => euler_angle(r, 2),
+        221 => mass(),
         _ => return None,
     })
 }
