@@ -130,7 +130,14 @@ impl CheckedRefs {
 
     #[inline]
     fn holds(&self, vrs: &[ValueReference]) -> bool {
-        !vrs.is_empty() && self.vrs[..self.len] == *vrs
+        // Without early exit (a few dozen elements): compiles to vector
+        // compares instead of a call to memcmp.
+        !vrs.is_empty()
+            && vrs.len() == self.len
+            && self.vrs[..self.len]
+                .iter()
+                .zip(vrs)
+                .fold(true, |same, (a, b)| same & (a == b))
     }
 
     fn remember(&mut self, vrs: &[ValueReference], settable_in: u8) {
@@ -495,7 +502,7 @@ impl<M: Model> Instance<M> {
         if known.holds(vrs)
             && known.settable_in & self.state.bit() != 0
             && values.len() == vrs.len()
-            && values.iter().all(|x| x.is_finite())
+            && values.iter().fold(true, |ok, x| ok & x.is_finite())
         {
             // The same plain inputs as last time, settable now, finite values:
             // every check passes.
