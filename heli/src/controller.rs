@@ -313,12 +313,18 @@ pub struct AttitudeError {
     pub r_e: Matrix3<f64>,
     /// e_R = (R_e - R_eᵀ)^∨ / (2 sqrt(1 + tr R_e))
     pub e_r: Vector3<f64>,
-    /// Ω = (tr(R_e) I - R_eᵀ + 2 e_R e_Rᵀ) / (2 sqrt(1 + tr R_e)), computed as
-    /// ½(q₀ I + e_R^×): e_R is the vector part and q₀ = scale/4 the scalar part
-    /// of the unit quaternion of R_e, for which the two are equal.
-    pub omega: Matrix3<f64>,
     /// 2 sqrt(1 + tr R_e)
     pub scale: f64,
+}
+
+impl AttitudeError {
+    /// Ω = (tr(R_e) I - R_eᵀ + 2 e_R e_Rᵀ) / (2 sqrt(1 + tr R_e)) of (26a),
+    /// computed as ½(q₀ I + e_R^×): e_R is the vector part and q₀ = scale/4
+    /// the scalar part of the unit quaternion of R_e, for which the two are
+    /// equal. Only the outputs need it (the state derivatives do not).
+    pub fn omega(&self) -> Matrix3<f64> {
+        quaternion_rate_matrix(self.scale / 4.0, &self.e_r)
+    }
 }
 
 /// tr(R_e) within this of -1 is the singularity R = -R_c.
@@ -336,13 +342,7 @@ pub fn attitude_error(r_c: &Matrix3<f64>, r: &Matrix3<f64>) -> Result<AttitudeEr
     }
     let scale = 2.0 * (1.0 + trace).sqrt();
     let e_r = vee(&r_e) * (2.0 / scale);
-    let omega = quaternion_rate_matrix(scale / 4.0, &e_r);
-    Ok(AttitudeError {
-        r_e,
-        e_r,
-        omega,
-        scale,
-    })
+    Ok(AttitudeError { r_e, e_r, scale })
 }
 
 /// ω_e = ω - R_eᵀ ω_c.
@@ -356,7 +356,7 @@ pub fn angular_velocity_error(
 
 /// ė_R = Ω ω_e (26a).
 pub fn attitude_error_rate(err: &AttitudeError, omega_e: &Vector3<f64>) -> Vector3<f64> {
-    err.omega * omega_e
+    err.omega() * omega_e
 }
 
 /// ½(q₀ I + q^×): Ω of (26a) in terms of the unit quaternion (q₀, q) of R_e.
@@ -420,7 +420,7 @@ pub fn attitude_loop(a: &AttitudeLoopInput<'_>) -> Vector3<f64> {
     let j = |x: Vector3<f64>| a.j.component_mul(&x);
     let r_e_t = a.err.r_e.transpose();
     let e_r = &a.err.e_r;
-    let barrier = a.err.omega.transpose() * e_r * (1.0 / (1.0 - e_r.norm_squared()));
+    let barrier = a.err.omega().transpose() * e_r * (1.0 / (1.0 - e_r.norm_squared()));
     let robust = a.tanh_omega_tilde.component_mul(a.zeta_hat);
     -a.gains.k_omega * a.omega_tilde + a.omega.cross(&j(*a.omega))
         - j(a.omega_e.cross(&(r_e_t * a.cmd.omega_c)))
@@ -1049,7 +1049,7 @@ mod tests {
         let alpha_of = |t: f64| {
             let e = err_of(t);
             // (27) with a numerical inverse: checks the closed forms too.
-            -k_r * e.omega.try_inverse().unwrap() * e.e_r
+            -k_r * e.omega().try_inverse().unwrap() * e.e_r
         };
         for &t in &[0.5, 2.0, 6.0] {
             let err = err_of(t);
@@ -1122,9 +1122,9 @@ mod tests {
             // Both are exact for a rotation; the rounding of 1 + tr R_e grows as 1/scale².
             let tolerance = 1e-14 / (err.scale * err.scale);
             assert!(
-                (err.omega - paper).norm() < tolerance,
+                (err.omega() - paper).norm() < tolerance,
                 "{} vs {paper}",
-                err.omega
+                err.omega()
             );
         }
     }
@@ -1132,7 +1132,7 @@ mod tests {
     #[test]
     fn closed_form_omega_inverse_equals_the_numerical_inverse() {
         for err in random_attitude_errors(11, 1.0) {
-            let numeric = err.omega.try_inverse().unwrap();
+            let numeric = err.omega().try_inverse().unwrap();
             let closed = omega_inverse(&err);
             assert!(
                 (closed - numeric).norm() <= 1e-12 * numeric.norm(),
