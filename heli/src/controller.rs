@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::HeliError;
 use crate::integrator::{self, time_eps, Stepper};
 use crate::params::{ControllerParams, Gains, ReferenceKind, Rotor};
-use crate::so3::{hat, vee, vee_transpose_product};
+use crate::so3::{hat, vee};
 use crate::tanh::tanh;
 use crate::trajectory::{self, RefPoint, LIFT_END};
 
@@ -212,8 +212,7 @@ pub struct CommandAttitude {
 }
 
 /// ω_c and ω̇_c from U, U̇, Ü (Appendix (39)–(48)), computed by the exact chain
-/// rule on (21): b = U/‖U‖, Ṙ_c = ∂R_c/∂b ḃ, ω_c = (R_cᵀ Ṙ_c)^∨ and
-/// ω̇_c = (R_cᵀ R̈_c)^∨ (since Ṙ_cᵀ Ṙ_c is symmetric).
+/// rule on (21) with b = U/‖U‖ and ḃ of (40): see [`command_attitude_derivatives`].
 pub fn command_attitude_rates(
     u: &Vector3<f64>,
     u_dot: &Vector3<f64>,
@@ -237,6 +236,12 @@ fn command_attitude_entries(bz: f64, bx: f64, by: f64, yy: f64, xx: f64, xy: f64
     Matrix3::new(bz + yy, -xy, bx, -xy, bz + xx, by, -bx, -by, bz)
 }
 
+/// ω_c = (R_cᵀ Ṙ_c)^∨ of (21) in closed form. R_c e3 = b gives
+/// R_c ω_c^× e3 = ḃ, i.e. (ω_c,y, −ω_c,x, 0) = R_cᵀ ḃ: ω_c,x = −c₂·ḃ and
+/// ω_c,y = c₁·ḃ with c₁, c₂ the first two columns of R_c. The third is
+/// c₂·ċ₁, which for (21) is (b_y ḃ_x − b_x ḃ_y)/(1 + b_z). ω̇_c is the time
+/// derivative of the same three expressions (equal to (R_cᵀ R̈_c)^∨, since
+/// Ṙ_cᵀ Ṙ_c is symmetric); the tests check both against the matrix chain rule.
 fn command_attitude_derivatives(
     u: &Vector3<f64>,
     u_dot: &Vector3<f64>,
@@ -248,24 +253,12 @@ fn command_attitude_derivatives(
     let n_dot = b.dot(u_dot);
     let b_dot = (u_dot - b * n_dot) * inv_n;
     let inv_s = 1.0 / (1.0 + b.z);
-    let s1 = b_dot.z;
     let (bx, by) = (b.x, b.y);
-    let (dx, dy) = (b_dot.x, b_dot.y);
-    // (q, q̇) of b_y², b_x², b_x b_y; then q/s and its derivative.
     let q = [by * by, bx * bx, bx * by];
-    let q1 = [2.0 * by * dy, 2.0 * bx * dx, dx * by + bx * dy];
-    let quotient = |i: usize| q[i] * inv_s;
-    let quotient_dot = |i: usize| (q1[i] - q[i] * s1 * inv_s) * inv_s;
-    let r_c = command_attitude_entries(b.z, bx, by, quotient(0), quotient(1), quotient(2));
-    let r_c_dot = command_attitude_entries(
-        s1,
-        dx,
-        dy,
-        quotient_dot(0),
-        quotient_dot(1),
-        quotient_dot(2),
-    );
-    let omega_c = vee_transpose_product(&r_c, &r_c_dot);
+    let r_c = command_attitude_entries(b.z, bx, by, q[0] * inv_s, q[1] * inv_s, q[2] * inv_s);
+    let (c1, c2) = (r_c.column(0), r_c.column(1));
+    let yaw_rate = (by * b_dot.x - bx * b_dot.y) * inv_s;
+    let omega_c = Vector3::new(-c2.dot(&b_dot), c1.dot(&b_dot), yaw_rate);
     let Some(u_ddot) = u_ddot else {
         return Ok(CommandAttitude {
             r_c,
@@ -273,32 +266,32 @@ fn command_attitude_derivatives(
             omega_c_dot: Vector3::zeros(),
         });
     };
-    // The derivative of (40), and q̈/s terms of the second derivative.
+    // The derivative of (40).
     let n_ddot_part = b_dot.dot(u_dot) + b.dot(u_ddot);
     let b_ddot = (u_ddot - b_dot * n_dot - b * n_ddot_part) * inv_n - b_dot * (n_dot * inv_n);
-    let s2 = b_ddot.z;
-    let (ddx, ddy) = (b_ddot.x, b_ddot.y);
-    let q2 = [
-        2.0 * (dy * dy + by * ddy),
-        2.0 * (dx * dx + bx * ddx),
-        ddx * by + 2.0 * dx * dy + bx * ddy,
-    ];
-    let quotient_ddot = |i: usize| {
-        (q2[i] - (2.0 * q1[i] * s1 + q[i] * s2) * inv_s + 2.0 * q[i] * s1 * s1 * inv_s * inv_s)
-            * inv_s
-    };
-    let r_c_ddot = command_attitude_entries(
-        s2,
-        ddx,
-        ddy,
-        quotient_ddot(0),
-        quotient_ddot(1),
-        quotient_ddot(2),
+    // Ṙ_c: the same entries with q/s replaced by (q̇ − q ṡ/s)/s.
+    let s_dot = b_dot.z;
+    let (dx, dy) = (b_dot.x, b_dot.y);
+    let q_dot = [2.0 * by * dy, 2.0 * bx * dx, dx * by + bx * dy];
+    let quotient_dot = |i: usize| (q_dot[i] - q[i] * s_dot * inv_s) * inv_s;
+    let r_c_dot = command_attitude_entries(
+        s_dot,
+        dx,
+        dy,
+        quotient_dot(0),
+        quotient_dot(1),
+        quotient_dot(2),
+    );
+    let (c1_dot, c2_dot) = (r_c_dot.column(0), r_c_dot.column(1));
+    let omega_c_dot = Vector3::new(
+        -(c2_dot.dot(&b_dot) + c2.dot(&b_ddot)),
+        c1_dot.dot(&b_dot) + c1.dot(&b_ddot),
+        ((by * b_ddot.x - bx * b_ddot.y) - yaw_rate * s_dot) * inv_s,
     );
     Ok(CommandAttitude {
         r_c,
         omega_c,
-        omega_c_dot: vee_transpose_product(&r_c, &r_c_ddot),
+        omega_c_dot,
     })
 }
 
@@ -1009,6 +1002,71 @@ mod tests {
                 rel(cmd.omega_c_dot, fd(omega_c_of, t, 1e-4)) < 1e-5,
                 "omega_c_dot at {t}"
             );
+        }
+    }
+
+    #[test]
+    fn closed_form_omega_c_equals_the_matrix_chain_rule() {
+        // Reference: Ṙ_c and R̈_c entry by entry from (21), then
+        // ω_c = (R_cᵀ Ṙ_c)^∨ and ω̇_c = (R_cᵀ R̈_c)^∨.
+        let entries = |u: &Vector3<f64>, ud: &Vector3<f64>, udd: &Vector3<f64>| {
+            let n = u.norm();
+            let b = u / n;
+            let bd = (ud - b * b.dot(ud)) / n;
+            let n_dot = b.dot(ud);
+            let bdd = (udd - bd * n_dot - b * (bd.dot(ud) + b.dot(udd))) / n - bd * (n_dot / n);
+            let s = 1.0 + b.z;
+            let (sd, sdd) = (bd.z, bdd.z);
+            // q/s and its first two derivatives for q = b_i b_j.
+            let quot = |q: f64, qd: f64, qdd: f64| {
+                let f = q / s;
+                let fd = (qd - f * sd) / s;
+                let fdd = (qdd - 2.0 * fd * sd - f * sdd) / s;
+                (f, fd, fdd)
+            };
+            let (yy, yyd, yydd) = quot(
+                b.y * b.y,
+                2.0 * b.y * bd.y,
+                2.0 * (bd.y * bd.y + b.y * bdd.y),
+            );
+            let (xx, xxd, xxdd) = quot(
+                b.x * b.x,
+                2.0 * b.x * bd.x,
+                2.0 * (bd.x * bd.x + b.x * bdd.x),
+            );
+            let (xy, xyd, xydd) = quot(
+                b.x * b.y,
+                bd.x * b.y + b.x * bd.y,
+                bdd.x * b.y + 2.0 * bd.x * bd.y + b.x * bdd.y,
+            );
+            let r = command_attitude_entries(b.z, b.x, b.y, yy, xx, xy);
+            let rd = command_attitude_entries(bd.z, bd.x, bd.y, yyd, xxd, xyd);
+            let rdd = command_attitude_entries(bdd.z, bdd.x, bdd.y, yydd, xxdd, xydd);
+            (vee(&(r.transpose() * rd)), vee(&(r.transpose() * rdd)))
+        };
+        let mut seed = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..200 {
+            let u = Vector3::new(3.0 * next(), 3.0 * next(), 9.81 + 5.0 * next());
+            let ud = Vector3::new(next(), next(), next()) * 4.0;
+            let udd = Vector3::new(next(), next(), next()) * 20.0;
+            let cmd = command_attitude_rates(&u, &ud, &udd).unwrap();
+            let (w, wd) = entries(&u, &ud, &udd);
+            assert!(
+                (cmd.omega_c - w).norm() <= 1e-14 * w.norm().max(1.0),
+                "{u} {ud}"
+            );
+            assert!(
+                (cmd.omega_c_dot - wd).norm() <= 1e-13 * wd.norm().max(1.0),
+                "{u} {ud} {udd}"
+            );
+            let velocity = command_attitude_velocity(&u, &ud).unwrap();
+            assert_eq!(velocity.omega_c, cmd.omega_c);
         }
     }
 

@@ -17,17 +17,6 @@ pub fn vee(x: &Matrix3<f64>) -> Vector3<f64> {
     )
 }
 
-/// vee(aᵀ b) from the six entries of aᵀ b it reads (18 products instead of
-/// the 27 of the whole product).
-pub fn vee_transpose_product(a: &Matrix3<f64>, b: &Matrix3<f64>) -> Vector3<f64> {
-    let entry = |i: usize, j: usize| a.column(i).dot(&b.column(j));
-    Vector3::new(
-        0.5 * (entry(2, 1) - entry(1, 2)),
-        0.5 * (entry(0, 2) - entry(2, 0)),
-        0.5 * (entry(1, 0) - entry(0, 1)),
-    )
-}
-
 /// The nearest rotation to `r` in the Frobenius sense, by two Newton steps of
 /// the polar iteration `R <- (R + R^-T)/2`; `r` must already be close to
 /// SO(3) (as after one RK4 substep), so this converges to round-off.
@@ -73,14 +62,6 @@ pub fn euler_zyx(r: &Matrix3<f64>) -> (f64, f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn vee_transpose_product_equals_vee_of_the_product() {
-        let a = rotation_from_euler_zyx(0.3, -0.7, 1.1) * 1.7;
-        let b = Matrix3::new(0.2, -1.0, 3.0, 0.5, 0.7, -2.2, 1.9, 0.1, -0.4);
-        let expect = vee(&(a.transpose() * b));
-        assert!((vee_transpose_product(&a, &b) - expect).norm() < 1e-14 * expect.norm());
-    }
 
     #[test]
     fn hat_is_cross_product_and_vee_inverts_it() {
