@@ -260,15 +260,16 @@ impl ControllerModel {
     fn outputs(&mut self) -> Result<&ControlOutput, ModelError> {
         if self.outputs.is_none() {
             self.sync_params()?;
-            let out = self
-                .controller
-                .evaluate(
-                    self.time,
-                    &measurement(&self.inputs),
-                    &external_reference(&self.inputs),
-                )
-                .map_err(ModelError::from_display)?;
-            self.outputs = Some(out);
+            let law = self.controller.evaluate(
+                self.time,
+                &measurement(&self.inputs),
+                &external_reference(&self.inputs),
+            );
+            // Matched, not mapped: `map_err` would move the 46 numbers once more.
+            match law {
+                Ok(out) => self.outputs = Some(out),
+                Err(e) => return Err(ModelError::from_display(e)),
+            }
         }
         Ok(self.outputs.as_ref().expect("just computed"))
     }
