@@ -660,6 +660,19 @@ impl Controller {
         )
     }
 
+    /// The state rates of an RK4 stage (no ω̇_c, no reference in the result).
+    #[inline(always)]
+    fn state_rate_at(
+        &self,
+        tracking: &PositionTracking,
+        x: &ControllerState,
+        meas: &Measurement,
+    ) -> Result<ControllerState, HeliError> {
+        Ok(self
+            .kinematics_at(RefPoint::default(), tracking, x, meas, false)?
+            .rate)
+    }
+
     /// Everything up to ω̃ and the state rates; ω̇_c only if `with_omega_c_dot`
     /// (the outputs need it, the state derivatives do not).
     #[inline(always)]
@@ -858,22 +871,20 @@ impl Stepper for ControllerStepper<'_> {
         let x = c.state.to_vector();
         // RK4 evaluates at t, t + dt/2 (twice) and t + dt with the
         // measurement held: the two mid stages share the reference point and
-        // the σ̂-free position terms (9 of the 12 tanh of a stage).
-        let mut last: Option<(f64, RefPoint, PositionTracking)> = None;
+        // the σ̂-free position terms (9 of the 12 tanh of a stage), computed
+        // here once. `t_mid` is the integrator's own t + dt/2, to the bit.
+        let t_mid = t + 0.5 * dt;
+        let mid = c.tracking(&c.reference_at(t_mid, self.external), self.meas);
         let rate = |ts: f64, y: &ControllerVector| {
-            let (reference, tracking) = match last {
-                Some((tr, r, p)) if tr == ts => (r, p),
-                _ => {
-                    let r = c.reference_at(ts, self.external);
-                    let p = c.tracking(&r, self.meas);
-                    last = Some((ts, r, p));
-                    (r, p)
-                }
+            let other;
+            let tracking = if ts == t_mid {
+                &mid
+            } else {
+                other = c.tracking(&c.reference_at(ts, self.external), self.meas);
+                &other
             };
             let s = ControllerState::from_vector(y);
-            Ok(c.kinematics_at(reference, &tracking, &s, self.meas, false)?
-                .rate
-                .to_vector())
+            Ok(c.state_rate_at(tracking, &s, self.meas)?.to_vector())
         };
         let next = match self.first_rate.take() {
             Some(k1) => integrator::rk4_step_from(t, dt, &x, &k1, rate)?,
