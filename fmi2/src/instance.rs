@@ -189,20 +189,6 @@ fn fresh_model<M: Model>() -> Result<M, String> {
     Ok(model)
 }
 
-/// If every one of `vrs` is a Real input without min and max: the states in
-/// which all of them may be set.
-fn plain_inputs_settable_in<M: Model>(vrs: &[ValueReference]) -> Option<u8> {
-    vrs.iter().try_fold(u8::MAX, |states, &vr| {
-        let row = table::lookup::<M>(vr)?;
-        let v = row.var;
-        let plain = v.var_type == VarType::Real
-            && v.causality == Causality::Input
-            && v.min.is_none()
-            && v.max.is_none();
-        plain.then_some(states & row.settable_in)
-    })
-}
-
 impl<M: Model> Instance<M> {
     /// A just-instantiated instance (fmi2Instantiate after its argument checks).
     pub fn new(log: Logger, fmu_type: FmuType, guid_hash: u64) -> Result<Self, (Logger, String)> {
@@ -437,44 +423,46 @@ impl<M: Model> Instance<M> {
 
     #[cold]
     #[inline(never)]
-    fn non_finite_output(&self, v: &Variable, x: f64) -> Status {
+    fn non_finite_output(&self, vr: ValueReference, x: f64) -> Status {
+        let name = table::find::<M>(vr).map_or("?", |v| v.name);
         self.error(format_args!(
-            "fmi2GetReal: '{}' (vr {}) evaluated to the non-finite value {x}",
-            v.name, v.value_reference
+            "fmi2GetReal: '{name}' (vr {vr}) evaluated to the non-finite value {x}"
         ))
     }
 
     /// fmi2GetReal. On an error the elements before the offending one are
     /// written, the rest are left as they were; a non-finite model value is
-    /// never handed out.
+    /// never handed out. The per-reference checks are skipped for the array
+    /// that last passed them.
     pub fn get_real(&mut self, vrs: &[ValueReference], values: &mut [f64]) -> Status {
         if self.checked_get_real.holds(vrs) {
-            for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-                match self.model.get_real(vr) {
-                    Ok(x) if x.is_finite() => *out = x,
-                    _ => return self.get_real_checked(vrs, values),
-                }
-            }
-            return OK;
+            return self.read_reals::<false>(vrs, values);
         }
-        let status = self.get_real_checked(vrs, values);
+        let status = self.read_reals::<true>(vrs, values);
         if status == OK {
             self.checked_get_real.remember(vrs, 0);
         }
         status
     }
 
-    /// fmi2GetReal with every element checked (and the error logged).
-    fn get_real_checked(&mut self, vrs: &[ValueReference], values: &mut [f64]) -> Status {
+    /// The loop of fmi2GetReal, with the per-reference checks if `CHECKED`
+    /// (a constant, so each of the two loops has no test for it).
+    #[inline]
+    fn read_reals<const CHECKED: bool>(
+        &mut self,
+        vrs: &[ValueReference],
+        values: &mut [f64],
+    ) -> Status {
         const F: &str = "fmi2GetReal";
         for (&vr, out) in vrs.iter().zip(values.iter_mut()) {
-            let row = match self.var(F, vr, VarType::Real) {
-                Ok(row) => row,
-                Err(s) => return s,
-            };
+            if CHECKED {
+                if let Err(s) = self.var(F, vr, VarType::Real) {
+                    return s;
+                }
+            }
             match self.model.get_real(vr) {
                 Ok(x) if x.is_finite() => *out = x,
-                Ok(x) => return self.non_finite_output(row.var, x),
+                Ok(x) => return self.non_finite_output(vr, x),
                 Err(e) => return self.model_error(F, &e),
             }
         }
@@ -496,81 +484,82 @@ impl<M: Model> Instance<M> {
     }
 
     /// fmi2SetReal: the whole array is validated first, then applied, so a
-    /// rejected call changes nothing.
+    /// rejected call changes nothing. For the array that last passed as plain
+    /// inputs only the value checks remain (finite, settable now).
     pub fn set_real(&mut self, vrs: &[ValueReference], values: &[f64]) -> Status {
+        const F: &str = "fmi2SetReal";
         let known = &self.checked_set_real;
-        if known.holds(vrs)
+        let remembered = known.holds(vrs)
             && known.settable_in & self.state.bit() != 0
             && values.len() == vrs.len()
-            && values.iter().fold(true, |ok, x| ok & x.is_finite())
-        {
-            // The same plain inputs as last time, settable now, finite values:
-            // every check passes.
-            for (&vr, &x) in vrs.iter().zip(values) {
-                if let Err(e) = self.model.set_real(vr, x) {
-                    return self.model_error("fmi2SetReal", &e);
-                }
-            }
-            return OK;
-        }
-        let status = self.set_values(
-            "fmi2SetReal",
-            VarType::Real,
-            vrs,
-            values,
-            |x| x,
-            M::check_real,
-            M::set_real,
-        );
-        if status == OK {
-            if let Some(settable_in) = plain_inputs_settable_in::<M>(vrs) {
-                self.checked_set_real.remember(vrs, settable_in);
+            && values.iter().fold(true, |ok, x| ok & x.is_finite());
+        if !remembered {
+            match self.validate_set(F, VarType::Real, vrs, values, |x| x, M::check_real) {
+                Ok(0) => {}
+                Ok(plain_inputs_in) => self.checked_set_real.remember(vrs, plain_inputs_in),
+                Err(s) => return s,
             }
         }
-        status
+        self.apply_set(F, vrs, values, M::set_real)
     }
 
     pub fn set_integer(&mut self, vrs: &[ValueReference], values: &[i32]) -> Status {
-        self.set_values(
-            "fmi2SetInteger",
+        const F: &str = "fmi2SetInteger";
+        let checked = self.validate_set(
+            F,
             VarType::Integer,
             vrs,
             values,
             |x| x as f64,
             M::check_integer,
-            M::set_integer,
-        )
+        );
+        match checked {
+            Ok(_) => self.apply_set(F, vrs, values, M::set_integer),
+            Err(s) => s,
+        }
     }
 
-    /// fmi2SetReal/fmi2SetInteger: each element checked by the layer (type,
-    /// state, finite, min/max) and, unless an input, by the model; then all
-    /// of them written.
+    /// The checks of fmi2SetReal/fmi2SetInteger on every element: by the
+    /// layer (type, state, finite, min/max) and, unless an input, by the
+    /// model. `Ok` carries the states in which all of them may be set if
+    /// they are all inputs without min and max (nothing else to check for
+    /// them next time but the values), else 0.
     #[inline]
-    #[allow(clippy::too_many_arguments)]
-    fn set_values<T: Copy>(
-        &mut self,
+    fn validate_set<T: Copy>(
+        &self,
         function: &str,
         ty: VarType,
         vrs: &[ValueReference],
         values: &[T],
         as_f64: impl Fn(T) -> f64,
         check: impl Fn(&M, ValueReference, T) -> Result<(), ModelError>,
-        set: impl Fn(&mut M, ValueReference, T) -> Result<(), ModelError>,
-    ) -> Status {
+    ) -> Result<u8, Status> {
+        let mut plain_inputs_in = u8::MAX;
         for (&vr, &x) in vrs.iter().zip(values) {
-            let row = match self.var(function, vr, ty) {
-                Ok(row) => row,
-                Err(s) => return s,
-            };
-            if let Err(s) = self.check_set(function, row, as_f64(x)) {
-                return s;
-            }
-            if row.var.causality != Causality::Input {
-                if let Err(e) = check(&self.model, vr, x) {
-                    return self.model_error(function, &e);
-                }
+            let row = self.var(function, vr, ty)?;
+            self.check_set(function, row, as_f64(x))?;
+            let v = row.var;
+            if v.causality != Causality::Input {
+                check(&self.model, vr, x).map_err(|e| self.model_error(function, &e))?;
+                plain_inputs_in = 0;
+            } else if v.min.is_some() || v.max.is_some() {
+                plain_inputs_in = 0;
+            } else {
+                plain_inputs_in &= row.settable_in;
             }
         }
+        Ok(plain_inputs_in)
+    }
+
+    /// Write every element (after [`Self::validate_set`]).
+    #[inline]
+    fn apply_set<T: Copy>(
+        &mut self,
+        function: &str,
+        vrs: &[ValueReference],
+        values: &[T],
+        set: impl Fn(&mut M, ValueReference, T) -> Result<(), ModelError>,
+    ) -> Status {
         for (&vr, &x) in vrs.iter().zip(values) {
             if let Err(e) = set(&mut self.model, vr, x) {
                 return self.model_error(function, &e);
