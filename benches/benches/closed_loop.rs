@@ -10,34 +10,16 @@ use std::time::{Duration, Instant};
 
 use heli::sim::SimConfig;
 use heli::{ControllerParams, PlantParams};
-use heli_benches::{controller_path, plant_path, quick, Fmu};
-
-const H: f64 = 1e-3;
+use heli_benches::{controller_path, plant_path, quick, ClosedLoop, Fmu, STEP};
 
 /// One closed-loop run; returns the loop's wall time and the final position.
 fn fmu_run(ctl_fmu: &Fmu, plant_fmu: &Fmu, stop: f64) -> (Duration, [f64; 3]) {
-    let ctl = ctl_fmu.instantiate_initialised("controller", 0.0, stop);
-    let plant = plant_fmu.instantiate_initialised("plant", 0.0, stop);
-    let meas_vr: Vec<u32> = (200..=217).collect(); // plant p, v, R, ω
-    let meas_in_vr: Vec<u32> = (100..=117).collect(); // controller p, v, R, ω
-    let cmd_vr: Vec<u32> = (200..=203).collect(); // controller T_m, T_t, a_s, b_s
-    let cmd_in_vr: Vec<u32> = (100..=103).collect(); // plant T_m, T_t, a_s, b_s
-    let mut meas = [0.0; 18];
-    let mut cmd = [0.0; 4];
-    let n = (stop / H).round() as u64;
+    let mut lp = ClosedLoop::new(ctl_fmu, plant_fmu, stop);
+    let n = (stop / STEP).round() as u64;
     let start = Instant::now();
-    for k in 0..n {
-        let t = k as f64 * H;
-        plant.get_real(&meas_vr, &mut meas);
-        ctl.set_real(&meas_in_vr, &meas);
-        ctl.get_real(&cmd_vr, &mut cmd);
-        plant.set_real(&cmd_in_vr, &cmd);
-        ctl.do_step(t, H);
-        plant.do_step(t, H);
-    }
+    lp.steps(n);
     let wall = start.elapsed();
-    plant.get_real(&meas_vr[..3], &mut meas[..3]);
-    (wall, [meas[0], meas[1], meas[2]])
+    (wall, lp.position())
 }
 
 fn core_run(stop: f64) -> (Duration, [f64; 3]) {
@@ -76,7 +58,7 @@ fn report(label: &str, stop: f64, runs: Vec<Duration>, p: [f64; 3]) {
         all.len(),
         all.join(", "),
         stop / m.as_secs_f64(),
-        m.as_secs_f64() * 1e9 / (stop / H),
+        m.as_secs_f64() * 1e9 / (stop / STEP),
         p[0],
         p[1],
         p[2],
