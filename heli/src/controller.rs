@@ -569,13 +569,33 @@ struct Kinematics {
 pub const ROTATION_TOLERANCE: f64 = 1e-4;
 
 fn check_rotation(r: &Matrix3<f64>) -> Result<(), HeliError> {
-    let deviation = (r.tr_mul(r) - Matrix3::identity()).abs().max();
-    if deviation <= ROTATION_TOLERANCE {
-        Ok(())
-    } else if deviation.is_finite() {
-        Err(HeliError::NotARotation { deviation })
+    // RᵀR is symmetric: its six distinct entries (column dot products)
+    // against I, tested side by side rather than through a chain of max.
+    let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
+    let d = [
+        c0.dot(&c0) - 1.0,
+        c1.dot(&c1) - 1.0,
+        c2.dot(&c2) - 1.0,
+        c0.dot(&c1),
+        c0.dot(&c2),
+        c1.dot(&c2),
+    ];
+    if d.iter()
+        .fold(true, |ok, x| ok & (x.abs() <= ROTATION_TOLERANCE))
+    {
+        return Ok(());
+    }
+    Err(not_a_rotation(&d))
+}
+
+/// The error for a failed [`check_rotation`] (out of line: never in a run).
+#[cold]
+fn not_a_rotation(d: &[f64; 6]) -> HeliError {
+    if d.iter().all(|x| x.is_finite()) {
+        let deviation = d.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
+        HeliError::NotARotation { deviation }
     } else {
-        Err(HeliError::NonFinite { what: "R" })
+        HeliError::NonFinite { what: "R" }
     }
 }
 
