@@ -83,17 +83,22 @@ def main():
         print(f"wrote {GRID_RS} ({len(rows)} rows)")
     c = [float(x) for x in coefficients[:TAYLOR_TERMS]]
 
+    # In s = 16 r (exact): r = s/16, r^2 = z/256, r^3 = s z/4096, so the
+    # coefficients of s z, s z^2, ... are c[i] / (4096 * 256^i), exact.
+    cs = [c[i] / (4096.0 * 256.0**i) for i in range(TAYLOR_TERMS)]
+
     def fast_tanh(x):
         a = abs(x)
-        a = SATURATION if a > SATURATION else a
-        shifted = a * PER_UNIT + ROUND
+        a16 = a * PER_UNIT
+        shifted = a16 + ROUND
         k = min(struct.unpack("<Q", struct.pack("<d", shifted))[0] & 0xFFFF, ROWS - 1)
-        r = a - (shifted - ROUND) * (1.0 / PER_UNIT)
+        s = a16 - (shifted - ROUND)
         t_k, remainder, one_minus_t_k2 = rows[k]
-        z = r * r
-        p = (c[0] + z * c[1]) + (z * z) * (c[2] + z * c[3])
-        tanh_r = r + (r * z) * p
-        return math.copysign(t_k + (remainder + one_minus_t_k2 * tanh_r / (1.0 + t_k * tanh_r)), x)
+        z = s * s
+        sz = s * z
+        tanh_r = s * (1.0 / PER_UNIT) + (sz * (cs[0] + z * cs[1]) + (sz * (z * z)) * (cs[2] + z * cs[3]))
+        v = t_k + (remainder + one_minus_t_k2 * tanh_r / (1.0 + t_k * tanh_r))
+        return math.copysign(1.0 if a > SATURATION else v, x)
 
     random.seed(1)
     points = (

@@ -6,8 +6,8 @@
 //! over a 140 000-point sweep, libm 2.07 ulp on the same points
 //! (`python3 scripts/tanh.py`, which also generates the table).
 //!
-//! With a = |x| clamped to 22 (from there on tanh rounds to 1) and k/16 the
-//! grid point nearest a, the addition formula gives
+//! With a = |x| (from 22 on tanh rounds to 1) and k/16 the grid point
+//! nearest a, the addition formula gives
 //! tanh(k/16 + r) = T + (1 − T²) tanh r / (1 + T tanh r), T = tanh(k/16), where
 //! |r| ≤ 1/32, so tanh r is its Taylor series to r⁹ (the next term is below
 //! 1e-17 of r). The table holds T as a double plus its remainder, and 1 − T²
@@ -26,25 +26,45 @@ const PER_UNIT: f64 = 16.0;
 /// Taylor coefficients of r³, r⁵, r⁷, r⁹ in tanh r.
 const TAYLOR: [f64; 4] = [-1.0 / 3.0, 2.0 / 15.0, -17.0 / 315.0, 62.0 / 2835.0];
 
+/// The same in s = 16 r: r³ = s·s²/4096 and r² = s²/256, so the coefficient
+/// of s·(s²)^(i+1) is `TAYLOR[i]` / (4096·256^i), a power-of-two scaling
+/// (exact).
+const TAYLOR_S: [f64; 4] = [
+    TAYLOR[0] / 4096.0,
+    TAYLOR[1] / (4096.0 * 256.0),
+    TAYLOR[2] / (4096.0 * 65536.0),
+    TAYLOR[3] / (4096.0 * 16_777_216.0),
+];
+
 /// 2⁵²: a·16 + 2⁵² holds round(a·16) in the low bits of its mantissa.
 const ROUND: f64 = 4_503_599_627_370_496.0;
 
 /// The hyperbolic tangent; odd, tanh(±0) = ±0, tanh(±∞) = ±1, NaN in, NaN out.
+///
+/// Written for a short dependency chain (the law waits on it): the offset
+/// from the grid point is kept as s = 16 r, which saves the scaling from the
+/// chain; the series' small terms are summed before r is added (Estrin's
+/// scheme); and |x| > 22 is replaced by 1 at the end instead of clamping
+/// the argument first.
 #[inline]
 pub fn tanh(x: f64) -> f64 {
     let a = x.abs();
-    // NaN stays NaN here (the comparison fails) and below.
-    let a = if a > SATURATION { SATURATION } else { a };
-    let shifted = a * PER_UNIT + ROUND;
+    let a16 = a * PER_UNIT;
+    let shifted = a16 + ROUND;
+    // In bounds for any a; beyond 22 the result is discarded below.
     let k = ((shifted.to_bits() & 0xffff) as usize).min(GRID.len() - 1);
-    // Exact: k/16 is within a factor of two of a (or 0).
-    let r = a - (shifted - ROUND) * (1.0 / PER_UNIT);
+    // s = 16 (a − k/16), exact: k is within ½ of a·16.
+    let s = a16 - (shifted - ROUND);
     let [t_k, t_k_remainder, one_minus_t_k2] = GRID[k];
-    let z = r * r;
-    // Estrin's scheme: the terms in parallel, a short dependency chain.
-    let p = (TAYLOR[0] + z * TAYLOR[1]) + (z * z) * (TAYLOR[2] + z * TAYLOR[3]);
-    let tanh_r = r + (r * z) * p;
-    (t_k + (t_k_remainder + one_minus_t_k2 * tanh_r / (1.0 + t_k * tanh_r))).copysign(x)
+    let z = s * s;
+    let sz = s * z;
+    let c = TAYLOR_S;
+    let tanh_r =
+        s * (1.0 / PER_UNIT) + (sz * (c[0] + z * c[1]) + (sz * (z * z)) * (c[2] + z * c[3]));
+    let v = t_k + (t_k_remainder + one_minus_t_k2 * tanh_r / (1.0 + t_k * tanh_r));
+    // NaN fails the comparison and stays NaN.
+    let v = if a > SATURATION { 1.0 } else { v };
+    v.copysign(x)
 }
 
 #[cfg(test)]
