@@ -2,6 +2,12 @@
 //! (14)–(15), thrust (20), command attitude (21), command filter, attitude
 //! error (25)–(26), virtual control (27), attitude loop (28)–(29) and
 //! allocation (38).
+//!
+//! The steps of the law that sit on the chain from the measurement to the
+//! outputs, and within the RK4 stages, are `#[inline(always)]`: called out
+//! of line, each returned its matrices and vectors through memory, and the
+//! next read them back before the stores had landed (BENCHMARKS.md, item
+//! 21: 11 % of the closed loop). The ones that measured no gain stay calls.
 
 use nalgebra::{Matrix3, SVector, Vector3};
 use serde::{Deserialize, Serialize};
@@ -150,6 +156,7 @@ pub fn main_rotor_thrust(m: f64, u: &Vector3<f64>) -> f64 {
 /// U in L: (21) divides by it.
 const L_MARGIN: f64 = 1e-12;
 
+#[inline(always)]
 fn unit_thrust_direction(u: &Vector3<f64>) -> Result<(Vector3<f64>, f64), HeliError> {
     let n = u.norm();
     if !n.is_finite() {
@@ -213,6 +220,7 @@ pub struct CommandAttitude {
 
 /// ω_c and ω̇_c from U, U̇, Ü (Appendix (39)–(48)), computed by the exact chain
 /// rule on (21) with b = U/‖U‖ and ḃ of (40): see [`command_attitude_derivatives`].
+#[inline(always)]
 pub fn command_attitude_rates(
     u: &Vector3<f64>,
     u_dot: &Vector3<f64>,
@@ -223,6 +231,7 @@ pub fn command_attitude_rates(
 
 /// R_c and ω_c only (`omega_c_dot` left zero): all the internal-state
 /// derivatives need.
+#[inline(always)]
 pub fn command_attitude_velocity(
     u: &Vector3<f64>,
     u_dot: &Vector3<f64>,
@@ -242,6 +251,7 @@ fn command_attitude_entries(bz: f64, bx: f64, by: f64, yy: f64, xx: f64, xy: f64
 /// c₂·ċ₁, which for (21) is (b_y ḃ_x − b_x ḃ_y)/(1 + b_z). ω̇_c is the time
 /// derivative of the same three expressions (equal to (R_cᵀ R̈_c)^∨, since
 /// Ṙ_cᵀ Ṙ_c is symmetric); the tests check both against the matrix chain rule.
+#[inline(always)]
 fn command_attitude_derivatives(
     u: &Vector3<f64>,
     u_dot: &Vector3<f64>,
@@ -324,6 +334,7 @@ impl AttitudeError {
 const TRACE_MARGIN: f64 = 1e-12;
 
 /// Attitude error (25); R = -R_c (tr R_e = -1, ‖e_R‖ = 1) is an error.
+#[inline(always)]
 pub fn attitude_error(r_c: &Matrix3<f64>, r: &Matrix3<f64>) -> Result<AttitudeError, HeliError> {
     let r_e = r_c.tr_mul(r);
     let trace = r_e.trace();
@@ -387,6 +398,7 @@ pub fn virtual_control(k_r: f64, err: &AttitudeError) -> Vector3<f64> {
 }
 
 /// α̇_R analytically: -k_R (-Ω⁻¹ Ω̇ Ω⁻¹ e_R + ω_e), using Ω⁻¹ ė_R = ω_e.
+#[inline(always)]
 pub fn virtual_control_rate(k_r: f64, err: &AttitudeError, omega_e: &Vector3<f64>) -> Vector3<f64> {
     let omega_dot = omega_matrix_rate(err, omega_e);
     let w = omega_dot * omega_inverse_e_r(err);
@@ -409,6 +421,7 @@ pub struct AttitudeLoopInput<'a> {
 }
 
 /// Attitude loop control (28).
+#[inline(always)]
 pub fn attitude_loop(a: &AttitudeLoopInput<'_>) -> Vector3<f64> {
     let j = |x: Vector3<f64>| a.j.component_mul(&x);
     let r_e_t = a.err.r_e.transpose();
@@ -424,6 +437,7 @@ pub fn attitude_loop(a: &AttitudeLoopInput<'_>) -> Vector3<f64> {
 }
 
 /// Tanh(ω̃/ε_τ) of (28) and (29).
+#[inline(always)]
 pub fn tanh_omega_tilde(gains: &Gains, omega_tilde: &Vector3<f64>) -> Vector3<f64> {
     (omega_tilde * (1.0 / gains.eps_tau)).map(tanh)
 }
@@ -459,6 +473,7 @@ pub fn torque_matrices(rotor: &Rotor, t_m: f64) -> (Matrix3<f64>, Vector3<f64>) 
 }
 
 /// Allocation (38): M = [T_t, a_s, b_s] = τ_A⁻¹ (τ_c - τ_B).
+#[inline(always)]
 pub fn allocate(rotor: &Rotor, t_m: f64, tau_c: &Vector3<f64>) -> Result<Vector3<f64>, HeliError> {
     let (tau_a, tau_b) = torque_matrices(rotor, t_m);
     let det = tau_a.determinant();
@@ -568,6 +583,7 @@ struct Kinematics {
 /// rotations only.
 pub const ROTATION_TOLERANCE: f64 = 1e-4;
 
+#[inline(always)]
 fn check_rotation(r: &Matrix3<f64>) -> Result<(), HeliError> {
     // RᵀR is symmetric: its six distinct entries (column dot products)
     // against I, tested side by side rather than through a chain of max.
