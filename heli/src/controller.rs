@@ -7,7 +7,8 @@
 //! outputs, and within the RK4 stages, are `#[inline(always)]`: called out
 //! of line, each returned its matrices and vectors through memory, and the
 //! next read them back before the stores had landed (BENCHMARKS.md, item
-//! 21: 11 % of the closed loop). The ones that measured no gain stay calls.
+//! 21: 14 % of the closed loop), among them the position terms together with
+//! the reference they read. The ones that measured no gain stay calls.
 
 use nalgebra::{Matrix3, SVector, Vector3};
 use serde::{Deserialize, Serialize};
@@ -74,6 +75,7 @@ pub struct PositionTracking {
 }
 
 /// The σ̂-free terms of (14).
+#[inline(always)]
 pub fn position_tracking(
     gains: &Gains,
     g: f64,
@@ -641,6 +643,7 @@ impl Controller {
     }
 
     /// The reference in use at `t`; `external` is used for reference 0.
+    #[inline(always)]
     pub fn reference_at(&self, t: f64, external: &RefPoint) -> RefPoint {
         match self.params.reference {
             ReferenceKind::External => *external,
@@ -674,6 +677,7 @@ impl Controller {
         s
     }
 
+    #[inline(always)]
     fn kinematics(
         &self,
         t: f64,
@@ -686,6 +690,7 @@ impl Controller {
         self.kinematics_at(reference, &tracking, x, meas, true)
     }
 
+    #[inline(always)]
     fn tracking(&self, reference: &RefPoint, meas: &Measurement) -> PositionTracking {
         position_tracking(
             &self.params.gains,

@@ -20,6 +20,7 @@ pub const LIFT_END: f64 = 10.0;
 /// x = 20 (1 - cos(2π(t-10)/23)), y = 10 sin(4π(t-10)/23), z as before.
 /// `figure_eight` selects the branch (a discrete state switched by the time
 /// event at 10 s, so both branches are evaluated exactly at the switch).
+#[inline(always)]
 pub fn paper_reference(t: f64, figure_eight: bool) -> RefPoint {
     let e = (-0.3 * t).exp();
     let z = Vector3::new(10.0 * (1.0 - e), 3.0 * e, -0.9 * e);
