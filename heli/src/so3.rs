@@ -55,10 +55,22 @@ pub fn rotation_from_euler_zyx(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
 
 /// ZYX Euler angles `(phi, theta, psi)` of `R = Rz(psi) Ry(theta) Rx(phi)`.
 pub fn euler_zyx(r: &Matrix3<f64>) -> (f64, f64, f64) {
-    let theta = (-r[(2, 0)]).clamp(-1.0, 1.0).asin();
-    let phi = r[(2, 1)].atan2(r[(2, 2)]);
-    let psi = r[(1, 0)].atan2(r[(0, 0)]);
-    (phi, theta, psi)
+    (
+        euler_zyx_angle(r, 0),
+        euler_zyx_angle(r, 1),
+        euler_zyx_angle(r, 2),
+    )
+}
+
+/// One of the ZYX Euler angles of `r`: phi (`k` = 0), theta (1) or psi
+/// (2), for a reader that wants one (an FMU output) without the other two's
+/// atan2/asin.
+pub fn euler_zyx_angle(r: &Matrix3<f64>, k: usize) -> f64 {
+    match k {
+        0 => r[(2, 1)].atan2(r[(2, 2)]),
+        1 => (-r[(2, 0)]).clamp(-1.0, 1.0).asin(),
+        _ => r[(1, 0)].atan2(r[(0, 0)]),
+    }
 }
 
 #[cfg(test)]

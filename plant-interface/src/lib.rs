@@ -184,8 +184,7 @@ fn input_slot(inputs: &mut PlantInputs, vr: ValueReference) -> Option<&mut f64> 
 /// small enough to inline into fmi2GetReal.
 #[inline(never)]
 fn euler_angle(r: &Matrix3<f64>, k: usize) -> f64 {
-    let (phi, theta, psi) = heli::so3::euler_zyx(r);
-    [phi, theta, psi][k]
+    heli::so3::euler_zyx_angle(r, k)
 }
 
 /// The output `vr` (200–221) of a plant whose (measured) state is `y` and
