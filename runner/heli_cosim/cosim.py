@@ -105,7 +105,7 @@ def cosim_instances(
     grid = TimeGrid.make(start, stop, step, output_interval)
     coupling = initialize(ctrl, plant, setup, start, grid.stop)
     rec = Recorder(setup.names, grid.n_records)
-    exchange = coupling.exchange
+    exchange, propagate = coupling.exchange, coupling.propagate
     every = grid.every
     t0, h, n = grid.start, grid.step, grid.n_steps
     tick = max(1, n // 200)
@@ -114,9 +114,11 @@ def cosim_instances(
     try:
         for k in range(n):
             t = t0 + k * h
-            yc, yp = exchange()
             if k % every == 0:
+                yc, yp = exchange()
                 rec.record(t, yc, yp)
+            else:
+                propagate()
             dt = (t0 + (k + 1) * h) - t
             ctrl.doStep(t, dt)
             plant.doStep(t, dt)

@@ -425,6 +425,9 @@ class Coupling:
         self.idx_to_plant = np.array([cidx[a.name] for a, _ in connections.to_plant], dtype=int)
         self.n_ctrl_out = len(cout)
         self.n_plant_out = len(pout)
+        # only the connected outputs, in connection order (for `propagate`)
+        self.plant_conn_out = RealIO(plant_fmu, [a.valueReference for a, _ in connections.to_controller])
+        self.ctrl_conn_out = RealIO(ctrl_fmu, [a.valueReference for a, _ in connections.to_plant])
 
     def exchange(self) -> tuple[np.ndarray, np.ndarray]:
         """Propagate at the current time; returns (controller outputs, plant outputs) buffers."""
@@ -433,6 +436,15 @@ class Coupling:
         yc = self.ctrl_out.get()
         self.plant_in.set(yc[self.idx_to_plant])
         return yc, yp
+
+    def propagate(self) -> None:
+        """The same propagation as `exchange`, reading only the connected outputs.
+
+        For the steps whose outputs are not recorded: the plant then computes
+        no Euler angles and the controller hands over 4 values, not 23.
+        """
+        self.ctrl_in.set(self.plant_conn_out.get())
+        self.plant_in.set(self.ctrl_conn_out.get())
 
 
 class Recorder:

@@ -68,16 +68,20 @@ class Loop:
     def get_states(self) -> np.ndarray:
         return np.concatenate([self.sc.get(), self.sp.get()])
 
-    def set_point(self, t: float, x) -> tuple[np.ndarray, np.ndarray]:
+    def set_point(self, t: float, x, outputs: bool = True) -> tuple[np.ndarray, np.ndarray] | None:
+        """Time and states of both FMUs, then the exchange; all outputs if `outputs`."""
         for f in self.fmus:
             f.setTime(t)
         self.sc.set(x[: self.nc])
         self.sp.set(x[self.nc :])
-        return self.coupling.exchange()
+        if outputs:
+            return self.coupling.exchange()
+        self.coupling.propagate()
+        return None
 
     def rhs(self, t: float, x) -> np.ndarray:
         self.n_rhs += 1
-        self.set_point(t, x)
+        self.set_point(t, x, outputs=False)
         return np.concatenate([self.sc.derivatives(), self.sp.derivatives()])
 
     def event_iteration(self) -> tuple[float, bool, bool]:

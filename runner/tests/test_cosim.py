@@ -75,13 +75,28 @@ def test_call_order_per_step(sides):
 
 
 def test_vectorised_io_one_call_per_direction(sides):
-    setup, ctrl, plant, log, names, data = _run(sides, stop=0.2, step=0.1)
+    # recorded every second step: steps 0, 2 and the end read every output,
+    # step 1 only the connected ones
+    setup, ctrl, plant, log, names, data = _run(sides, stop=0.3, step=0.1, output_interval=0.2)
     c, p = sides
-    gets = [e for e in log if e[0] == "plant" and e[1] == "getReal"]
-    # all plant outputs in one call
-    assert all(len(e[2]) == len(p.real_outputs) for e in gets)
-    sets = [e for e in log if e[0] == "controller" and e[1] == "setReal" and len(e[2]) == 18]
-    assert len(sets) >= 3
+    after_init = [i for i, e in enumerate(log) if e[1] == "exitInitializationMode"][-1] + 1
+    gets = [e for e in log[after_init:] if e[0] == "plant" and e[1] == "getReal"]
+    connected = [a.valueReference for a, _ in setup.connections.to_controller]
+    every_output = [v.valueReference for v in p.real_outputs]
+    assert [list(e[2]) for e in gets] == [every_output, connected, every_output, every_output]
+    ctrl_gets = [e for e in log[after_init:] if e[0] == "controller" and e[1] == "getReal"]
+    assert [len(e[2]) for e in ctrl_gets] == [len(c.real_outputs), len(setup.connections.to_plant)] + [
+        len(c.real_outputs)
+    ] * 2
+    sets = [e for e in log[after_init:] if e[0] == "controller" and e[1] == "setReal"]
+    assert [len(e[2]) for e in sets] == [18] * 4
+
+
+def test_reading_only_connected_outputs_between_records_changes_no_result(sides):
+    *_, names, every_step = _run(sides, stop=2.0, step=0.1, output_interval=0.1)
+    *_, names_2, every_2nd = _run(sides, stop=2.0, step=0.1, output_interval=0.2)
+    assert names == names_2
+    np.testing.assert_array_equal(every_2nd, every_step[::2])
 
 
 def test_initialization_sequence(sides):
