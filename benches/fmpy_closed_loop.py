@@ -1,19 +1,61 @@
 """Wall time of the fmpy closed loop (heli-cosim's Co-Simulation loop) over the
-default experiment, to set beside the native C-ABI closed loop (`cargo bench
--p heli-benches --bench closed_loop`), which makes the same FMU calls with no
-master overhead: their ratio is the FMUs' share of the fmpy run.
+default experiment, and the share of it spent inside the FMUs.
 
-    .venv/bin/python benches/fmpy_closed_loop.py [--runs 3] [--stop-time 60]
+The share is measured as the issue asks, against the same loop with FMUs that
+return at once: after instantiation, fmi2GetReal, fmi2SetReal and fmi2DoStep
+of both FMUs are pointed at a native function that returns fmi2OK and does
+nothing (x86-64 `xor eax, eax; ret`). fmpy's Python wrappers, ctypes and
+libffi still run exactly as before, so the difference of the two loops is
+the time the FMUs themselves take, caches and all. The two loops alternate,
+so both see the same machine.
+
+    .venv/bin/python benches/fmpy_closed_loop.py [--runs 3] [--stop-time 60] [--no-null]
+        [--controller dist/HeliController.fmu] [--plant dist/HeliPlant.fmu]
 """
 
 import argparse
+import ctypes
+import mmap
+import platform
 import statistics
 import time
 from pathlib import Path
 
-from heli_cosim import run_cosim
+from heli_cosim.cosim import cosim_instances, experiment_times
+from heli_cosim.fmus import instance_pair, prepare
 
 ROOT = Path(__file__).resolve().parent.parent
+HOT = ("fmi2GetReal", "fmi2SetReal", "fmi2DoStep")
+
+
+class ReturnsAtOnce:
+    """A native function that returns 0 without touching its arguments."""
+
+    def __init__(self):
+        self.page = mmap.mmap(-1, mmap.PAGESIZE, prot=mmap.PROT_READ | mmap.PROT_WRITE | mmap.PROT_EXEC)
+        self.page.write(bytes([0x31, 0xC0, 0xC3]))  # xor eax, eax; ret
+        self.address = ctypes.addressof(ctypes.c_char.from_buffer(self.page))
+
+    def stand_in_for(self, fmu) -> None:
+        """Point the hot FMI functions of an fmpy FMU2Slave at this function,
+        with the same prototypes (fmpy calls them through `_functions`)."""
+        for name in HOT:
+            real = fmu._functions[name]
+            null = ctypes.CFUNCTYPE(real.restype, *real.argtypes)(self.address)
+            null.argnames = real.argnames
+            fmu._functions[name] = null
+
+
+def run(setup, start, stop, step, null: ReturnsAtOnce | None):
+    """One CS run of heli-cosim's loop; returns (wall time of the loop, final p_z)."""
+    with instance_pair(setup, "cs") as (ctrl, plant):
+        if null is not None:
+            null.stand_in_for(ctrl)
+            null.stand_in_for(plant)
+        t0 = time.perf_counter()
+        names, data = cosim_instances(ctrl, plant, setup, start, stop, step, 0.01)
+        wall = time.perf_counter() - t0
+    return wall, data[-1, names.index("p_z")]
 
 
 def main() -> None:
@@ -21,26 +63,44 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=3)
     ap.add_argument("--stop-time", type=float, default=60.0)
     ap.add_argument("--step", type=float, default=1e-3)
+    ap.add_argument("--no-null", action="store_true", help="skip the loop against FMUs that return at once")
+    ap.add_argument("--controller", default=str(ROOT / "dist/HeliController.fmu"))
+    ap.add_argument("--plant", default=str(ROOT / "dist/HeliPlant.fmu"))
     args = ap.parse_args()
-    walls = []
+    setup = prepare(args.controller, args.plant)
+    start, stop, step = experiment_times(setup, 0.0, args.stop_time, args.step)
+    null = None
+    if not args.no_null:
+        if platform.machine() in ("x86_64", "AMD64"):
+            null = ReturnsAtOnce()
+        else:
+            print(f"no stand-in function for {platform.machine()}: measuring the real loop only")
+    walls, null_walls = [], []
+    p_z = float("nan")
     for _ in range(args.runs):
-        t0 = time.perf_counter()
-        names, data = run_cosim(
-            str(ROOT / "dist/HeliController.fmu"),
-            str(ROOT / "dist/HeliPlant.fmu"),
-            stop_time=args.stop_time,
-            step=args.step,
-            output_interval=0.01,
-        )
-        walls.append(time.perf_counter() - t0)
-    steps = round(args.stop_time / args.step)
+        wall, p_z = run(setup, start, stop, step, None)
+        walls.append(wall)
+        if null is not None:
+            null_walls.append(run(setup, start, stop, step, null)[0])
+    steps = round((stop - start) / step)
     med = statistics.median(walls)
     runs = ", ".join(f"{w:.3f}" for w in walls)
     print(
         f"fmpy closed loop: {args.stop_time:g} s at {1 / args.step:g} Hz: median wall {med:.3f} s "
         f"over {args.runs} run(s) [{runs} s], {med / steps * 1e6:.1f} us/step, "
-        f"real-time factor {args.stop_time / med:.1f}x; final p_z = {data[-1, names.index('p_z')]:.4f}"
+        f"real-time factor {args.stop_time / med:.1f}x; final p_z = {p_z:.4f}"
     )
+    if null_walls:
+        null_med = statistics.median(null_walls)
+        # the share from each real run and the null run next to it
+        shares = [(w - n) / w for w, n in zip(walls, null_walls)]
+        print(
+            f"same loop, FMUs returning at once: median wall {null_med:.3f} s "
+            f"[{', '.join(f'{w:.3f}' for w in null_walls)} s]; "
+            f"inside the FMUs: {(med - null_med) / steps * 1e6:.2f} us/step, "
+            f"{(med - null_med) / med * 100:.1f} % of the loop "
+            f"(per run pair: {', '.join(f'{s * 100:.1f}' for s in shares)} %)"
+        )
 
 
 if __name__ == "__main__":
