@@ -524,6 +524,13 @@ pub struct ControllerState {
     pub x2: Vector3<f64>,
 }
 
+integrator::fieldwise_state!(ControllerState {
+    sigma_hat,
+    zeta_hat,
+    x1,
+    x2
+});
+
 impl ControllerState {
     pub fn to_vector(&self) -> ControllerVector {
         let mut x = ControllerVector::zeros();
@@ -862,7 +869,7 @@ impl Controller {
             controller: self,
             meas,
             external,
-            first_rate: rate_at_t.map(ControllerState::to_vector),
+            first_rate: rate_at_t.copied(),
         };
         let result = integrator::advance(&mut stepper, t, h, max_step);
         if result.is_err() {
@@ -901,7 +908,7 @@ struct ControllerStepper<'a> {
     meas: &'a Measurement,
     external: &'a RefPoint,
     /// the rate at the start of the step, used by the first substep
-    first_rate: Option<ControllerVector>,
+    first_rate: Option<ControllerState>,
 }
 
 impl Stepper for ControllerStepper<'_> {
@@ -909,14 +916,14 @@ impl Stepper for ControllerStepper<'_> {
 
     fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
         let c = &*self.controller;
-        let x = c.state.to_vector();
+        let x = c.state;
         // RK4 evaluates at t, t + dt/2 (twice) and t + dt with the
         // measurement held: the two mid stages share the reference point and
         // the σ̂-free position terms (9 of the 12 tanh of a stage), computed
         // here once. `t_mid` is the integrator's own t + dt/2, to the bit.
         let t_mid = t + 0.5 * dt;
         let mid = c.tracking(&c.reference_at(t_mid, self.external), self.meas);
-        let rate = |ts: f64, y: &ControllerVector| {
+        let rate = |ts: f64, y: &ControllerState| {
             let other;
             let tracking = if ts == t_mid {
                 &mid
@@ -924,19 +931,18 @@ impl Stepper for ControllerStepper<'_> {
                 other = c.tracking(&c.reference_at(ts, self.external), self.meas);
                 &other
             };
-            let s = ControllerState::from_vector(y);
-            Ok(c.state_rate_at(tracking, &s, self.meas)?.to_vector())
+            c.state_rate_at(tracking, y, self.meas)
         };
         let next = match self.first_rate.take() {
             Some(k1) => integrator::rk4_step_from(t, dt, &x, &k1, rate)?,
             None => integrator::rk4_step(t, dt, &x, rate)?,
         };
-        if !next.iter().all(|v| v.is_finite()) {
+        if !next.is_finite() {
             return Err(HeliError::NonFinite {
                 what: "controller state",
             });
         }
-        let mut s = ControllerState::from_vector(&next);
+        let mut s = next;
         c.project(&mut s);
         self.controller.state = s;
         Ok(())

@@ -1,35 +1,73 @@
 //! Fixed-step RK4 and the substep/event schedule both FMUs use inside doStep.
 
-use nalgebra::SVector;
+use std::ops::{Add, Mul};
 
 use crate::error::HeliError;
 
-/// One classical RK4 step of `ẋ = f(t, x)` from `(t, x)` over `h`.
-pub fn rk4_step<const N: usize, E>(
+/// One classical RK4 step of `ẋ = f(t, x)` from `(t, x)` over `h`. `T` is
+/// the state: an `SVector`, or a struct of the model's own fields with the
+/// same element-wise `+` and `* f64` (the stages then stay in the layout the
+/// right-hand side reads, with no conversion per stage).
+pub fn rk4_step<T, E>(
     t: f64,
     h: f64,
-    x: &SVector<f64, N>,
-    mut f: impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
-) -> Result<SVector<f64, N>, E> {
+    x: &T,
+    mut f: impl FnMut(f64, &T) -> Result<T, E>,
+) -> Result<T, E>
+where
+    T: Copy + Add<Output = T> + Mul<f64, Output = T>,
+{
     let k1 = f(t, x)?;
     rk4_step_from(t, h, x, &k1, f)
 }
 
 /// RK4 with the first stage `k1 = f(t, x)` already known (it is the
 /// derivative a Co-Simulation FMU evaluated for its outputs at `t`).
-pub fn rk4_step_from<const N: usize, E>(
+pub fn rk4_step_from<T, E>(
     t: f64,
     h: f64,
-    x: &SVector<f64, N>,
-    k1: &SVector<f64, N>,
-    mut f: impl FnMut(f64, &SVector<f64, N>) -> Result<SVector<f64, N>, E>,
-) -> Result<SVector<f64, N>, E> {
+    x: &T,
+    k1: &T,
+    mut f: impl FnMut(f64, &T) -> Result<T, E>,
+) -> Result<T, E>
+where
+    T: Copy + Add<Output = T> + Mul<f64, Output = T>,
+{
+    let (x, k1) = (*x, *k1);
     let half = 0.5 * h;
     let k2 = f(t + half, &(x + k1 * half))?;
     let k3 = f(t + half, &(x + k2 * half))?;
     let k4 = f(t + h, &(x + k3 * h))?;
     Ok(x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0))
 }
+
+/// `+`, `* f64` (for [`rk4_step`]) and `is_finite` field by field on a state
+/// struct whose fields are nalgebra vectors and matrices.
+macro_rules! fieldwise_state {
+    ($ty:ident { $($field:ident),+ }) => {
+        impl std::ops::Add for $ty {
+            type Output = $ty;
+            #[inline(always)]
+            fn add(self, other: $ty) -> $ty {
+                $ty { $($field: self.$field + other.$field),+ }
+            }
+        }
+        impl std::ops::Mul<f64> for $ty {
+            type Output = $ty;
+            #[inline(always)]
+            fn mul(self, k: f64) -> $ty {
+                $ty { $($field: self.$field * k),+ }
+            }
+        }
+        impl $ty {
+            /// Every entry finite.
+            pub fn is_finite(&self) -> bool {
+                true $(&& self.$field.iter().all(|v| v.is_finite()))+
+            }
+        }
+    };
+}
+pub(crate) use fieldwise_state;
 
 /// Tolerance for comparing simulation times near `t`: communication points
 /// that differ by round-off are the same point.

@@ -22,6 +22,8 @@ pub struct PlantState {
     pub omega: Vector3<f64>,
 }
 
+integrator::fieldwise_state!(PlantState { p, v, r, omega });
+
 impl PlantState {
     /// State vector `[p, v, R_11 R_12 … R_33, ω]`.
     pub fn to_vector(&self) -> PlantVector {
@@ -210,7 +212,7 @@ impl Plant {
             loads: &loads,
         };
         integrator::advance(&mut stepper, t, h, max_step)?;
-        if !self.state.to_vector().iter().all(|v| v.is_finite()) {
+        if !self.state.is_finite() {
             return Err(HeliError::NonFinite {
                 what: "plant state",
             });
@@ -249,12 +251,9 @@ impl Stepper for PlantStepper<'_> {
     fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
         let plant = &*self.plant;
         let (g, j, mass) = (plant.params.body.g, plant.params.body.j, plant.mass());
-        let x = plant.state.to_vector();
-        let next = integrator::rk4_step(t, dt, &x, |_, y| {
-            let s = PlantState::from_vector(y);
-            Ok::<_, HeliError>(rigid_body_derivative(g, &j, mass, &s, self.loads).to_vector())
+        let mut s = integrator::rk4_step(t, dt, &plant.state, |_, y| {
+            Ok::<_, HeliError>(rigid_body_derivative(g, &j, mass, y, self.loads))
         })?;
-        let mut s = PlantState::from_vector(&next);
         s.r = so3::reorthonormalize(&s.r);
         self.plant.state = s;
         Ok(())
