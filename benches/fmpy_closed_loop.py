@@ -84,24 +84,25 @@ def main() -> None:
             null_walls.append(run(setup, start, stop, step, null)[0])
     steps = round((stop - start) / step)
     med = statistics.median(walls)
-    runs = ", ".join(f"{w:.3f}" for w in walls)
+    runs = f" [{', '.join(f'{w:.3f}' for w in walls)} s]" if len(walls) <= 7 else ""
     print(
         f"fmpy closed loop: {args.stop_time:g} s at {1 / args.step:g} Hz: median wall {med:.3f} s "
-        f"over {args.runs} run(s) [{runs} s], {med / steps * 1e6:.1f} us/step, "
+        f"over {args.runs} run(s){runs}, {med / steps * 1e6:.1f} us/step, "
         f"real-time factor {args.stop_time / med:.1f}x; final p_z = {p_z:.4f}"
     )
     if null_walls:
         null_med = statistics.median(null_walls)
         # the share from each real run and the null run next to it
-        shares = [(w - n) / w for w, n in zip(walls, null_walls)]
+        shares = sorted((w - n) / w for w, n in zip(walls, null_walls))
+        q = statistics.quantiles(shares, n=4) if len(shares) > 1 else [shares[0]] * 3
+        listed = f" [{', '.join(f'{w:.3f}' for w in null_walls)} s]" if len(null_walls) <= 7 else ""
         print(
-            f"same loop, FMUs returning at once: median wall {null_med:.3f} s "
-            f"[{', '.join(f'{w:.3f}' for w in null_walls)} s]; "
+            f"same loop, FMUs returning at once: median wall {null_med:.3f} s{listed}; "
             f"inside the FMUs: {(med - null_med) / steps * 1e6:.2f} us/step, "
-            f"{(med - null_med) / med * 100:.1f} % of the loop "
-            f"(per run pair: {', '.join(f'{s * 100:.1f}' for s in shares)} %)"
+            f"{(med - null_med) / med * 100:.1f} % of the loop by the medians; "
+            f"per run pair median {statistics.median(shares) * 100:.1f} % "
+            f"[quartiles {q[0] * 100:.1f}, {q[2] * 100:.1f}]"
         )
-
 
 if __name__ == "__main__":
     main()
