@@ -71,10 +71,13 @@ def main() -> None:
     start, stop, step = experiment_times(setup, 0.0, args.stop_time, args.step)
     null = None
     if not args.no_null:
-        if platform.machine() in ("x86_64", "AMD64"):
-            null = ReturnsAtOnce()
-        else:
+        if platform.machine() not in ("x86_64", "AMD64"):
             print(f"no stand-in function for {platform.machine()}: measuring the real loop only")
+        else:
+            try:
+                null = ReturnsAtOnce()
+            except (OSError, ValueError) as e:  # e.g. a system that forbids executable mappings
+                print(f"no executable page for the stand-in function ({e}): measuring the real loop only")
     walls, null_walls = [], []
     p_z = float("nan")
     for _ in range(args.runs):
