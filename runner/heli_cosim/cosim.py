@@ -91,6 +91,59 @@ def initialize(ctrl, plant, setup: Setup, start: float, stop: float, tolerance=N
     return coupling
 
 
+class CsLoop:
+    """heli-cosim's Co-Simulation loop on two instantiated slaves, in pieces:
+    `run` advances it by a number of steps, `finish` records the last point.
+    (One piece of all the steps is `cosim_instances`; the benchmark
+    interleaves two loops in short pieces.)"""
+
+    def __init__(self, ctrl, plant, setup: Setup, start, stop, step, output_interval=None, progress=None):
+        self.grid = TimeGrid.make(start, stop, step, output_interval)
+        self.coupling = initialize(ctrl, plant, setup, start, self.grid.stop)
+        self.rec = Recorder(setup.names, self.grid.n_records)
+        self.ctrl, self.plant, self.progress = ctrl, plant, progress
+        self.k = 0  # the next step
+        self.t = self.grid.start
+
+    @property
+    def done(self) -> bool:
+        return self.k >= self.grid.n_steps
+
+    def run(self, steps: int) -> None:
+        """Up to `steps` steps: exchange (every output on recorded steps), record, doStep both."""
+        ctrl, plant, rec, progress = self.ctrl, self.plant, self.rec, self.progress
+        exchange, propagate = self.coupling.exchange, self.coupling.propagate
+        every = self.grid.every
+        t0, h, n = self.grid.start, self.grid.step, self.grid.n_steps
+        tick = max(1, n // 200)
+        k, k_end, t = self.k, min(n, self.k + steps), self.t
+        try:
+            for k in range(k, k_end):
+                t = t0 + k * h
+                if k % every == 0:
+                    yc, yp = exchange()
+                    rec.record(t, yc, yp)
+                else:
+                    propagate()
+                dt = (t0 + (k + 1) * h) - t
+                ctrl.doStep(t, dt)
+                plant.doStep(t, dt)
+                if progress is not None and k % tick == 0:
+                    progress.update(t)
+            k = k_end
+        finally:
+            # on an error: the step that failed, for the message
+            self.k, self.t = k, t
+
+    def finish(self) -> tuple[list[str], np.ndarray]:
+        """The outputs at the stop time; the recorded table."""
+        self.t = self.grid.stop
+        yc, yp = self.coupling.exchange()
+        if self.grid.n_steps % self.grid.every == 0:
+            self.rec.record(self.t, yc, yp)
+        return self.rec.result()
+
+
 def cosim_instances(
     ctrl,
     plant,
@@ -102,39 +155,17 @@ def cosim_instances(
     progress: Progress | None = None,
 ) -> tuple[list[str], np.ndarray]:
     """Run the CS loop on two instantiated slaves (fmpy FMU2Slave or duck-typed doubles)."""
-    grid = TimeGrid.make(start, stop, step, output_interval)
-    coupling = initialize(ctrl, plant, setup, start, grid.stop)
-    rec = Recorder(setup.names, grid.n_records)
-    exchange, propagate = coupling.exchange, coupling.propagate
-    every = grid.every
-    t0, h, n = grid.start, grid.step, grid.n_steps
-    tick = max(1, n // 200)
-    k = 0
-    t = t0
+    loop = CsLoop(ctrl, plant, setup, start, stop, step, output_interval, progress)
     try:
-        for k in range(n):
-            t = t0 + k * h
-            if k % every == 0:
-                yc, yp = exchange()
-                rec.record(t, yc, yp)
-            else:
-                propagate()
-            dt = (t0 + (k + 1) * h) - t
-            ctrl.doStep(t, dt)
-            plant.doStep(t, dt)
-            if progress is not None and k % tick == 0:
-                progress.update(t)
-        t = grid.stop
-        yc, yp = exchange()
-        if n % every == 0:
-            rec.record(t, yc, yp)
+        loop.run(loop.grid.n_steps)
+        result = loop.finish()
     except RunnerError:
         raise
     except Exception as e:
-        raise RunnerError(f"co-simulation failed at t = {t:.6g} s: {e}") from e
+        raise RunnerError(f"co-simulation failed at t = {loop.t:.6g} s: {e}") from e
     if progress is not None:
-        progress.update(grid.stop)
-    return rec.result()
+        progress.update(loop.grid.stop)
+    return result
 
 
 def run_cosim(
