@@ -3,11 +3,12 @@ default experiment, and the share of it spent inside the FMUs.
 
 The share is measured as the issue asks, against the same loop with FMUs that
 return at once: after instantiation, fmi2GetReal, fmi2SetReal and fmi2DoStep
-of both FMUs are pointed at a native function that returns fmi2OK and does
-nothing (x86-64 `xor eax, eax; ret`). fmpy's Python wrappers, ctypes and
-libffi still run exactly as before, so the difference of the two loops is
-the time the FMUs themselves take, caches and all. The two loops alternate,
-so both see the same machine.
+of a second pair of instances are pointed at a native function that returns
+fmi2OK and does nothing (x86-64 `xor eax, eax; ret`). fmpy's Python
+wrappers, ctypes and libffi still run exactly as before, so the difference of
+the two loops is the time the FMUs themselves take, caches and all. The two
+loops fly side by side in one process, alternating every 250 steps, so both
+see the same machine.
 
     .venv/bin/python benches/fmpy_closed_loop.py [--runs 3] [--stop-time 60] [--no-null]
         [--controller dist/HeliController.fmu] [--plant dist/HeliPlant.fmu]
@@ -21,7 +22,7 @@ import statistics
 import time
 from pathlib import Path
 
-from heli_cosim.cosim import cosim_instances, experiment_times
+from heli_cosim.cosim import CsLoop, cosim_instances, experiment_times
 from heli_cosim.fmus import instance_pair, prepare
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -46,16 +47,39 @@ class ReturnsAtOnce:
             fmu._functions[name] = null
 
 
-def run(setup, start, stop, step, null: ReturnsAtOnce | None):
+def run(setup, start, stop, step):
     """One CS run of heli-cosim's loop; returns (wall time of the loop, final p_z)."""
     with instance_pair(setup, "cs") as (ctrl, plant):
-        if null is not None:
-            null.stand_in_for(ctrl)
-            null.stand_in_for(plant)
         t0 = time.perf_counter()
         names, data = cosim_instances(ctrl, plant, setup, start, stop, step, 0.01)
         wall = time.perf_counter() - t0
     return wall, data[-1, names.index("p_z")]
+
+
+SLICE = 250  # steps
+
+
+def interleaved(setup, start, stop, step, null: ReturnsAtOnce):
+    """The loop with the real FMUs and with FMUs that return at once, flown side
+    by side in one process, alternating every SLICE steps (so both see the
+    same drift of the machine). Returns the two loops' total times and the
+    share of each slice pair's real time that the FMUs took."""
+    with instance_pair(setup, "cs") as real, instance_pair(setup, "cs") as stand_in:
+        null.stand_in_for(stand_in[0])
+        null.stand_in_for(stand_in[1])
+        loops = [CsLoop(*real, setup, start, stop, step, 0.01), CsLoop(*stand_in, setup, start, stop, step, 0.01)]
+        totals, shares, i = [0.0, 0.0], [], 0
+        while not loops[0].done:
+            took = [0.0, 0.0]
+            for j in (i % 2, 1 - i % 2):  # alternate which goes first
+                t0 = time.perf_counter()
+                loops[j].run(SLICE)
+                took[j] = time.perf_counter() - t0
+            totals = [totals[0] + took[0], totals[1] + took[1]]
+            shares.append((took[0] - took[1]) / took[0])
+            i += 1
+        loops[0].finish()
+        return totals, shares
 
 
 def main() -> None:
@@ -78,13 +102,11 @@ def main() -> None:
                 null = ReturnsAtOnce()
             except (OSError, ValueError) as e:  # e.g. a system that forbids executable mappings
                 print(f"no executable page for the stand-in function ({e}): measuring the real loop only")
-    walls, null_walls = [], []
+    walls = []
     p_z = float("nan")
     for _ in range(args.runs):
-        wall, p_z = run(setup, start, stop, step, None)
+        wall, p_z = run(setup, start, stop, step)
         walls.append(wall)
-        if null is not None:
-            null_walls.append(run(setup, start, stop, step, null)[0])
     steps = round((stop - start) / step)
     med = statistics.median(walls)
     runs = f" [{', '.join(f'{w:.3f}' for w in walls)} s]" if len(walls) <= 7 else ""
@@ -93,19 +115,24 @@ def main() -> None:
         f"over {args.runs} run(s){runs}, {med / steps * 1e6:.1f} us/step, "
         f"real-time factor {args.stop_time / med:.1f}x; final p_z = {p_z:.4f}"
     )
-    if null_walls:
-        null_med = statistics.median(null_walls)
-        # the share from each real run and the null run next to it
-        shares = sorted((w - n) / w for w, n in zip(walls, null_walls))
-        q = statistics.quantiles(shares, n=4) if len(shares) > 1 else [shares[0]] * 3
-        listed = f" [{', '.join(f'{w:.3f}' for w in null_walls)} s]" if len(null_walls) <= 7 else ""
-        print(
-            f"same loop, FMUs returning at once: median wall {null_med:.3f} s{listed}; "
-            f"inside the FMUs: {(med - null_med) / steps * 1e6:.2f} us/step, "
-            f"{(med - null_med) / med * 100:.1f} % of the loop by the medians; "
-            f"per run pair median {statistics.median(shares) * 100:.1f} % "
-            f"[quartiles {q[0] * 100:.1f}, {q[2] * 100:.1f}]"
-        )
+    if null is None:
+        return
+    real_total = null_total = 0.0
+    shares = []
+    for _ in range(args.runs):
+        totals, pair_shares = interleaved(setup, start, stop, step, null)
+        real_total, null_total = real_total + totals[0], null_total + totals[1]
+        shares += pair_shares
+    shares.sort()
+    q = statistics.quantiles(shares, n=4) if len(shares) > 1 else [shares[0]] * 3
+    n_steps = steps * args.runs
+    print(
+        f"interleaved with the same loop on FMUs that return at once ({len(shares)} slice pairs of {SLICE} steps): "
+        f"{real_total / n_steps * 1e6:.2f} vs {null_total / n_steps * 1e6:.2f} us/step; "
+        f"inside the FMUs {(real_total - null_total) / n_steps * 1e6:.2f} us/step, "
+        f"{(real_total - null_total) / real_total * 100:.1f} % of the loop "
+        f"(slice pairs: median {statistics.median(shares) * 100:.1f} %, quartiles {q[0] * 100:.1f}, {q[2] * 100:.1f})"
+    )
 
 if __name__ == "__main__":
     main()
