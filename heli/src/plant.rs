@@ -291,6 +291,32 @@ mod tests {
     }
 
     #[test]
+    fn rk4_on_the_state_struct_equals_rk4_on_its_vector() {
+        let params = PlantParams::default();
+        let plant = Plant::new(params, 0.0).unwrap();
+        let mut x = plant.state;
+        x.v = Vector3::new(1.5, -0.7, 0.2);
+        x.omega = Vector3::new(0.4, -1.1, 0.3);
+        let u = PlantInputs {
+            a_s: 0.05,
+            b_s: -0.03,
+            ..PlantInputs::default()
+        };
+        let rate = |s: &PlantState| plant_derivative(&params, 8.2, s, &u);
+        let by_struct = integrator::rk4_step(0.0, 1e-3, &x, |_, y| Ok::<_, ()>(rate(y))).unwrap();
+        let by_vector = integrator::rk4_step(0.0, 1e-3, &x.to_vector(), |_, y| {
+            Ok::<_, ()>(rate(&PlantState::from_vector(y)).to_vector())
+        })
+        .unwrap();
+        // the same arithmetic per element, to the bit
+        assert_eq!(by_struct.to_vector(), by_vector);
+        assert!(by_struct.is_finite());
+        let mut bad = by_struct;
+        bad.r[(1, 2)] = f64::NAN;
+        assert!(!bad.is_finite());
+    }
+
+    #[test]
     fn torque_free_rotation_conserves_energy_and_momentum() {
         let mut params = torque_free_params();
         params.omega0 = Vector3::new(0.3, 2.0, -0.5); // near the unstable middle axis

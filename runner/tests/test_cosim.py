@@ -3,7 +3,7 @@ import pytest
 
 from fakes import FastIO, IntegratorPlant, PController
 
-from heli_cosim.cosim import TimeGrid, cosim_instances
+from heli_cosim.cosim import CsLoop, TimeGrid, cosim_instances
 from heli_cosim.fmus import RealIO, RunnerError, prepare
 
 
@@ -124,3 +124,17 @@ def test_real_io_fast_path():
     empty = RealIO(f, [])
     empty.set([])
     assert len(empty.get()) == 0 and f.calls == 2
+
+
+def test_the_loop_in_pieces_equals_the_loop_in_one(sides):
+    *_, names, whole = _run(sides, stop=2.0, step=0.1, output_interval=0.2)
+    c, p = sides
+    setup = prepare(c, p, ["controller.k_p=0.5"])
+    log = []
+    loop = CsLoop(PController("controller", c, log), IntegratorPlant("plant", p, log), setup, 0.0, 2.0, 0.1, 0.2)
+    for steps in (3, 1, 7, 100):  # beyond the end it stops at the grid's end
+        loop.run(steps)
+    assert loop.done and loop.k == 20
+    names_2, pieces = loop.finish()
+    assert names_2 == names
+    np.testing.assert_array_equal(pieces, whole)
