@@ -78,7 +78,6 @@ def interleaved(setup, start, stop, step, null: ReturnsAtOnce):
             totals = [totals[0] + took[0], totals[1] + took[1]]
             shares.append((took[0] - took[1]) / took[0])
             i += 1
-        loops[0].finish()
         return totals, shares
 
 

@@ -6,9 +6,9 @@
 //! The steps of the law that sit on the chain from the measurement to the
 //! outputs, and within the RK4 stages, are `#[inline(always)]`: called out
 //! of line, each returned its matrices and vectors through memory, and the
-//! next read them back before the stores had landed (BENCHMARKS.md, item
-//! 21: 14 % of the closed loop), among them the position terms together with
-//! the reference they read. The ones that measured no gain stay calls.
+//! next read them back before the stores had landed (BENCHMARKS.md, items
+//! 22–23: 14 % of the closed loop), among them the position terms together
+//! with the reference they read. The ones that measured no gain stay calls.
 
 use nalgebra::{Matrix3, SVector, Vector3};
 use serde::{Deserialize, Serialize};
@@ -916,7 +916,6 @@ impl Stepper for ControllerStepper<'_> {
 
     fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
         let c = &*self.controller;
-        let x = c.state;
         // RK4 evaluates at t, t + dt/2 (twice) and t + dt with the
         // measurement held: the two mid stages share the reference point and
         // the σ̂-free position terms (9 of the 12 tanh of a stage), computed
@@ -933,18 +932,17 @@ impl Stepper for ControllerStepper<'_> {
             };
             c.state_rate_at(tracking, y, self.meas)
         };
-        let next = match self.first_rate.take() {
-            Some(k1) => integrator::rk4_step_from(t, dt, &x, &k1, rate)?,
-            None => integrator::rk4_step(t, dt, &x, rate)?,
+        let mut next = match self.first_rate.take() {
+            Some(k1) => integrator::rk4_step_from(t, dt, &c.state, &k1, rate)?,
+            None => integrator::rk4_step(t, dt, &c.state, rate)?,
         };
         if !next.is_finite() {
             return Err(HeliError::NonFinite {
                 what: "controller state",
             });
         }
-        let mut s = next;
-        c.project(&mut s);
-        self.controller.state = s;
+        c.project(&mut next);
+        self.controller.state = next;
         Ok(())
     }
 
