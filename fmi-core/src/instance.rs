@@ -341,6 +341,7 @@ impl<M: Model> Instance<M> {
     /// written, the rest are left as they were; a non-finite model value is
     /// never handed out. The per-reference checks are skipped for the array
     /// that last passed them.
+    #[inline(always)]
     pub fn get_real(&mut self, f: &str, vrs: &[ValueReference], values: &mut [f64]) -> Status {
         if self.checked_get_real.holds(vrs) {
             let status = self.read_reals::<false>(f, vrs, values);
@@ -356,7 +357,7 @@ impl<M: Model> Instance<M> {
 
     /// The loop of fmi2GetReal, with the per-reference checks if `CHECKED`
     /// (a constant, so each of the two loops has no test for it).
-    #[inline]
+    #[inline(always)]
     fn read_reals<const CHECKED: bool>(
         &mut self,
         f: &str,
@@ -569,6 +570,7 @@ impl<M: Model> Instance<M> {
 
     // ---- Co-Simulation ----------------------------------------------------
 
+    #[inline(always)]
     pub fn do_step(&mut self, f: &str, t: f64, h: f64) -> Status {
         if !(h.is_finite() && h > 0.0) {
             return self.error(format_args!("{f}: communicationStepSize {h} is not > 0"));

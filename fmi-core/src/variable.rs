@@ -474,6 +474,19 @@ macro_rules! variables {
             })
         }
 
+        /// Set the Real variable `vr` of this group to `value`; false if
+        /// `vr` is not one. (The store in each arm keeps its address a
+        /// constant offset, where a returned `slot` is a computed pointer.)
+        #[$inline]
+        #[allow(dead_code, unreachable_code)]
+        pub fn set($owner: &mut $ty, vr: $crate::ValueReference, value: f64) -> bool {
+            match vr {
+                $($rvr => $rplace = value,)*
+                _ => return false,
+            }
+            true
+        }
+
         /// The Integer variable `vr` of this group.
         #[allow(dead_code, unused_variables, clippy::unnecessary_cast)]
         pub fn get_integer($owner: &$ty, vr: $crate::ValueReference) -> Option<i32> {

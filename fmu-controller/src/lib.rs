@@ -381,9 +381,8 @@ impl Model for ControllerModel {
     // Inlined into the set loop: an input, set every step, is one store.
     #[inline(always)]
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
-        match inputs::slot(&mut self.inputs, vr) {
-            Some(x) => *x = value,
-            None => *self.parameter_slot(vr)? = value,
+        if !inputs::set(&mut self.inputs, vr, value) {
+            *self.parameter_slot(vr)? = value;
         }
         self.outputs = None;
         Ok(())

@@ -167,20 +167,6 @@ impl Clone for PlantHiFiModel {
 }
 
 impl PlantHiFiModel {
-    /// The Real parameter or input stored under `vr`.
-    fn slot(&mut self, vr: ValueReference) -> Result<&mut f64, ModelError> {
-        let slot = if effects::contains(vr) {
-            effects::slot(&mut self.params, vr)
-        } else if sensors::contains(vr) {
-            sensors::slot(&mut self.sensor_params, vr)
-        } else if wind::contains(vr) {
-            wind::slot(&mut self.inputs, vr)
-        } else {
-            plant_interface::slot(&mut self.params.plant, &mut self.inputs.plant, vr)
-        };
-        slot.ok_or_else(|| ModelError::unknown(Self::INFO.model_identifier, vr))
-    }
-
     /// The Real parameter or input `vr`.
     fn parameter_or_input(&self, vr: ValueReference) -> Option<f64> {
         let (p, u) = (&self.params, &self.inputs);
@@ -283,8 +269,20 @@ impl Model for PlantHiFiModel {
     }
 
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
-        *self.slot(vr)? = value;
-        Ok(())
+        let set = if effects::contains(vr) {
+            effects::set(&mut self.params, vr, value)
+        } else if sensors::contains(vr) {
+            sensors::set(&mut self.sensor_params, vr, value)
+        } else if wind::contains(vr) {
+            wind::set(&mut self.inputs, vr, value)
+        } else {
+            plant_interface::set(&mut self.params.plant, &mut self.inputs.plant, vr, value)
+        };
+        if set {
+            Ok(())
+        } else {
+            Err(ModelError::unknown(Self::INFO.model_identifier, vr))
+        }
     }
 
     fn validate(&self) -> Result<(), ModelError> {

@@ -121,10 +121,11 @@ impl Model for PlantModel {
     // Inlined into the set loop: an input is one store.
     #[inline(always)]
     fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
-        let slot = plant_interface::slot(&mut self.params, &mut self.inputs, vr)
-            .ok_or_else(|| ModelError::unknown(Self::INFO.model_identifier, vr))?;
-        *slot = value;
-        Ok(())
+        if plant_interface::set(&mut self.params, &mut self.inputs, vr, value) {
+            Ok(())
+        } else {
+            Err(ModelError::unknown(Self::INFO.model_identifier, vr))
+        }
     }
 
     fn validate(&self) -> Result<(), ModelError> {

@@ -184,21 +184,20 @@ impl Attitude {
     }
 }
 
-/// The parameter or input of the plant interface stored under `vr`: an
-/// input (set every step) inline, a parameter out of line.
+/// Set the parameter or input of the plant interface under `vr` to `value`:
+/// an input (set every step) inline, a parameter out of line; false if `vr`
+/// is neither.
 #[inline(always)]
-pub fn slot<'a>(
-    params: &'a mut PlantParams,
-    inputs: &'a mut PlantInputs,
+pub fn set(
+    params: &mut PlantParams,
+    inputs: &mut PlantInputs,
     vr: fmi_core::ValueReference,
-) -> Option<&'a mut f64> {
-    match inputs::slot(inputs, vr) {
-        Some(x) => Some(x),
-        None => parameter_slot(params, vr),
-    }
+    value: f64,
+) -> bool {
+    inputs::set(inputs, vr, value) || set_parameter(params, vr, value)
 }
 
 #[inline(never)]
-fn parameter_slot(params: &mut PlantParams, vr: fmi_core::ValueReference) -> Option<&mut f64> {
-    parameters::slot(params, vr)
+fn set_parameter(params: &mut PlantParams, vr: fmi_core::ValueReference, value: f64) -> bool {
+    parameters::set(params, vr, value)
 }
