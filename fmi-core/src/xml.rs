@@ -1,6 +1,10 @@
 //! What the FMI 2.0 and 3.0 modelDescription.xml writers share: escaping,
 //! numbers, the units a table uses, and the initial unknowns.
 
+use std::fmt::Write;
+
+use crate::logging::Category;
+use crate::model::{Model, ModelInfo};
 use crate::table;
 use crate::units::{self, Unit};
 use crate::variable::{Causality, Initial, Variability, Variable};
@@ -61,6 +65,45 @@ pub fn num(x: f64) -> String {
         "non-finite number {x} in modelDescription.xml"
     );
     format!("{x:?}")
+}
+
+/// The variables of `M` for its modelDescription.xml.
+///
+/// # Panics
+/// If the table is invalid (see [`table::problems`]).
+pub fn checked_variables<M: Model>() -> &'static [Variable] {
+    let problems = table::problems::<M>();
+    assert!(
+        problems.is_empty(),
+        "invalid variable table of {}:\n  {}",
+        M::INFO.model_identifier,
+        problems.join("\n  ")
+    );
+    M::INFO.variables
+}
+
+/// The `LogCategories` and `DefaultExperiment` elements, alike in both
+/// versions.
+pub fn log_categories_and_default_experiment(w: &mut String, info: &ModelInfo) {
+    let _ = writeln!(w, "  <LogCategories>");
+    for c in Category::ALL {
+        let _ = writeln!(
+            w,
+            r#"    <Category name="{}" description="{}"/>"#,
+            c.name(),
+            esc(c.description())
+        );
+    }
+    let _ = writeln!(w, "  </LogCategories>");
+    let de = &info.default_experiment;
+    let _ = writeln!(
+        w,
+        r#"  <DefaultExperiment startTime="{}" stopTime="{}" tolerance="{}" stepSize="{}"/>"#,
+        num(de.start_time),
+        num(de.stop_time),
+        num(de.tolerance),
+        num(de.step_size)
+    );
 }
 
 /// The units the table uses, in catalogue order.

@@ -2,10 +2,9 @@
 
 use std::fmt::Write;
 
-use fmi_core::logging::Category;
 use fmi_core::xml::{
-    base_unit_attributes, causality, esc, initial, initial_unknowns, num, sorted_dependencies,
-    used_units, variability,
+    base_unit_attributes, causality, checked_variables, esc, initial, initial_unknowns,
+    log_categories_and_default_experiment, num, sorted_dependencies, used_units, variability,
 };
 use fmi_core::{table, Causality, Model, VarType, Variable};
 
@@ -32,15 +31,8 @@ fn deps(vars: &[Variable], v: &Variable) -> String {
 /// If the table is invalid (see [`table::problems`]), e.g. names a unit not in
 /// the catalogue.
 pub fn model_description<M: Model>() -> String {
-    let problems = table::problems::<M>();
-    assert!(
-        problems.is_empty(),
-        "invalid variable table of {}:\n  {}",
-        M::INFO.model_identifier,
-        problems.join("\n  ")
-    );
+    let vars = checked_variables::<M>();
     let info = &M::INFO;
-    let vars = info.variables;
     let id = esc(info.model_identifier);
     let dd = M::PROVIDES_DIRECTIONAL_DERIVATIVE;
     let mut x = String::with_capacity(4096 + 512 * vars.len());
@@ -78,25 +70,7 @@ pub fn model_description<M: Model>() -> String {
         let _ = writeln!(w, "  </UnitDefinitions>");
     }
 
-    let _ = writeln!(w, "  <LogCategories>");
-    for c in Category::ALL {
-        let _ = writeln!(
-            w,
-            r#"    <Category name="{}" description="{}"/>"#,
-            c.name(),
-            esc(c.description())
-        );
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-    let de = &info.default_experiment;
-    let _ = writeln!(
-        w,
-        r#"  <DefaultExperiment startTime="{}" stopTime="{}" tolerance="{}" stepSize="{}"/>"#,
-        num(de.start_time),
-        num(de.stop_time),
-        num(de.tolerance),
-        num(de.step_size)
-    );
+    log_categories_and_default_experiment(w, info);
 
     let _ = writeln!(w, "  <ModelVariables>");
     let starts = table::starts::<M>();

@@ -4,10 +4,9 @@
 
 use std::fmt::Write;
 
-use fmi_core::logging::Category;
 use fmi_core::xml::{
-    base_unit_attributes, causality, esc, initial, initial_unknowns, num, sorted_dependencies,
-    used_units, variability,
+    base_unit_attributes, causality, checked_variables, esc, initial, initial_unknowns,
+    log_categories_and_default_experiment, num, sorted_dependencies, used_units, variability,
 };
 use fmi_core::{table, Causality, Model, VarType, Variable};
 
@@ -36,15 +35,8 @@ fn deps(vars: &[Variable], v: &Variable) -> String {
 /// If the table is invalid (see [`table::problems`]) or uses the value
 /// reference of the independent variable.
 pub fn model_description<M: Model>() -> String {
-    let problems = table::problems::<M>();
-    assert!(
-        problems.is_empty(),
-        "invalid variable table of {}:\n  {}",
-        M::INFO.model_identifier,
-        problems.join("\n  ")
-    );
+    let vars = checked_variables::<M>();
     let info = &M::INFO;
-    let vars = info.variables;
     assert!(
         vars.iter()
             .all(|v| v.value_reference != TIME_VALUE_REFERENCE),
@@ -101,25 +93,7 @@ pub fn model_description<M: Model>() -> String {
     }
     let _ = writeln!(w, "  </TypeDefinitions>");
 
-    let _ = writeln!(w, "  <LogCategories>");
-    for c in Category::ALL {
-        let _ = writeln!(
-            w,
-            r#"    <Category name="{}" description="{}"/>"#,
-            c.name(),
-            esc(c.description())
-        );
-    }
-    let _ = writeln!(w, "  </LogCategories>");
-    let de = &info.default_experiment;
-    let _ = writeln!(
-        w,
-        r#"  <DefaultExperiment startTime="{}" stopTime="{}" tolerance="{}" stepSize="{}"/>"#,
-        num(de.start_time),
-        num(de.stop_time),
-        num(de.tolerance),
-        num(de.step_size)
-    );
+    log_categories_and_default_experiment(w, info);
 
     let _ = writeln!(w, "  <ModelVariables>");
     let _ = writeln!(
