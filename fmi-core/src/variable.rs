@@ -278,7 +278,10 @@ macro_rules! table {
 ///   compiled to a jump table over dense value references);
 /// - `contains(vr)`: whether `vr` is one of the group's Real variables;
 /// - for `parameter` and `input` groups also `slot(&mut owner, vr)` (where
-///   a set writes), and for Integer rows `get_integer`/`set_integer`.
+///   a set writes) and `set(&mut owner, vr, value)` (the store in each arm;
+///   rows whose place is an element `owner[i]` of an array owner are set by
+///   index, a constant of `vr`, without a jump), and for Integer rows
+///   `get_integer`/`set_integer`.
 ///
 /// The group's kind (`parameter`, `input`, `output`, `local`, `derivative`)
 /// gives causality, variability and initial. A computed group (not
@@ -313,14 +316,14 @@ macro_rules! variables {
     ) => {
         $crate::variables!(@rows
             [$(#[$meta])* $vis $group $kind [$($scalar : $bound)?] ($($arg : $argty),*)]
-            [] [] []
+            [] [] [] []
             $($body)*
         );
         $crate::variables!($($rest)*);
     };
 
     // An Integer parameter.
-    (@rows $hdr:tt [$($row:tt)*] [$($real:tt)*] [$($int:tt)*]
+    (@rows $hdr:tt [$($row:tt)*] [$($real:tt)*] [$($int:tt)*] $indexed:tt
         $vr:literal $name:literal int($min:expr, $max:expr) $desc:literal
         => $stored:ty : $place:expr ; $($rest:tt)*
     ) => {
@@ -328,20 +331,35 @@ macro_rules! variables {
             [$($row)* (int $vr $name $min, $max, $desc)]
             [$($real)*]
             [$($int)* ($vr $stored, $place)]
+            $indexed
             $($rest)*);
     };
     // The derivative of a state.
-    (@rows $hdr:tt [$($row:tt)*] [$($real:tt)*] [$($int:tt)*]
+    (@rows $hdr:tt [$($row:tt)*] [$($real:tt)*] [$($int:tt)*] $indexed:tt
         $vr:literal der($of:literal) $unit:literal deps($deps:expr) => $place:expr ; $($rest:tt)*
     ) => {
         $crate::variables!(@rows $hdr
             [$($row)* (der $vr $of $unit, $deps)]
             [$($real)* ($vr $place)]
             [$($int)*]
+            $indexed
+            $($rest)*);
+    };
+    // A Real variable that is an element of an array (the owner): its index
+    // is kept too, so that a set finds it by a constant, not a jump.
+    (@rows $hdr:tt [$($row:tt)*] [$($real:tt)*] [$($int:tt)*] [$($indexed:tt)*]
+        $vr:literal $name:literal $unit:literal $desc:literal
+        $(in $dgroup:literal)? $(bus $bus:literal)? $(deps($deps:expr))? => $array:ident [$index:literal] ; $($rest:tt)*
+    ) => {
+        $crate::variables!(@rows $hdr
+            [$($row)* (real $vr $name $unit $desc [$($dgroup)?] [$($bus)?] [$($deps)?])]
+            [$($real)* ($vr $array[$index])]
+            [$($int)*]
+            [$($indexed)* ($vr $array $index)]
             $($rest)*);
     };
     // A Real variable.
-    (@rows $hdr:tt [$($row:tt)*] [$($real:tt)*] [$($int:tt)*]
+    (@rows $hdr:tt [$($row:tt)*] [$($real:tt)*] [$($int:tt)*] $indexed:tt
         $vr:literal $name:literal $unit:literal $desc:literal
         $(in $dgroup:literal)? $(bus $bus:literal)? $(deps($deps:expr))? => $place:expr ; $($rest:tt)*
     ) => {
@@ -349,11 +367,12 @@ macro_rules! variables {
             [$($row)* (real $vr $name $unit $desc [$($dgroup)?] [$($bus)?] [$($deps)?])]
             [$($real)* ($vr $place)]
             [$($int)*]
+            $indexed
             $($rest)*);
     };
     // Every row read: the module.
     (@rows [$(#[$meta:meta])* $vis:vis $group:ident $kind:ident $scalar:tt ($($arg:ident : $argty:ty),*)]
-        [$($row:tt)*] [$(($rvr:literal $rplace:expr))*] [$($int:tt)*]
+        [$($row:tt)*] [$(($rvr:literal $rplace:expr))*] [$($int:tt)*] $indexed:tt
     ) => {
         $(#[$meta])*
         $vis mod $group {
@@ -374,7 +393,7 @@ macro_rules! variables {
                 }
             }
 
-            $crate::variables!(@fns $kind $scalar ($($arg : $argty),*) [$(($rvr $rplace))*] [$($int)*]);
+            $crate::variables!(@fns $kind $scalar ($($arg : $argty),*) [$(($rvr $rplace))*] [$($int)*] $indexed);
         }
     };
 
@@ -423,13 +442,13 @@ macro_rules! variables {
 
     // Settable groups: one owner, read by reference, written through `slot`.
     // (Inputs are set every step: their look-ups inline into the set loop.)
-    (@fns parameter [] $args:tt $reals:tt $ints:tt) => {
-        $crate::variables!(@settable [inline] $args $reals $ints);
+    (@fns parameter [] $args:tt $reals:tt $ints:tt $indexed:tt) => {
+        $crate::variables!(@settable [inline] $args $reals $ints $indexed);
     };
-    (@fns input [] $args:tt $reals:tt $ints:tt) => {
-        $crate::variables!(@settable [inline(always)] $args $reals $ints);
+    (@fns input [] $args:tt $reals:tt $ints:tt $indexed:tt) => {
+        $crate::variables!(@settable [inline(always)] $args $reals $ints $indexed);
     };
-    (@fns $kind:ident [] ($($arg:ident : $argty:ty),*) [$(($rvr:literal $rplace:expr))*] []) => {
+    (@fns $kind:ident [] ($($arg:ident : $argty:ty),*) [$(($rvr:literal $rplace:expr))*] [] $indexed:tt) => {
         /// The Real variable `vr` of this group.
         #[inline(always)]
         #[allow(unused_variables, unreachable_code)]
@@ -442,7 +461,7 @@ macro_rules! variables {
     };
     // A computed group over a scalar type parameter: the same rows evaluate
     // in `f64` or, for exact derivatives, in a dual number.
-    (@fns $kind:ident [$scalar:ident : $bound:path] ($($arg:ident : $argty:ty),*) [$(($rvr:literal $rplace:expr))*] []) => {
+    (@fns $kind:ident [$scalar:ident : $bound:path] ($($arg:ident : $argty:ty),*) [$(($rvr:literal $rplace:expr))*] [] $indexed:tt) => {
         /// The Real variable `vr` of this group.
         #[inline(always)]
         #[allow(unused_variables, unreachable_code)]
@@ -453,7 +472,23 @@ macro_rules! variables {
             })
         }
     };
-    (@settable [$inline:meta] ($owner:ident : $ty:ty) [$(($rvr:literal $rplace:expr))*] [$(($ivr:literal $ity:ty, $iplace:expr))*]) => {
+    // The rows that are elements of the owner array, set by index: a
+    // constant of the value reference (a subtraction over dense ones) and
+    // one store. (Only the owner is in scope in `set`, so each row's array
+    // is it.)
+    (@set_element $owner:ident $vr:ident $value:ident []) => {};
+    (@set_element $owner:ident $vr:ident $value:ident [$(($xvr:literal $xarray:ident $xindex:literal))+]) => {
+        let index: Option<usize> = match $vr {
+            $($xvr => Some($xindex),)+
+            _ => None,
+        };
+        if let Some(i) = index {
+            $(let _ = &$xarray;)+
+            $owner[i] = $value;
+            return true;
+        }
+    };
+    (@settable [$inline:meta] ($owner:ident : $ty:ty) [$(($rvr:literal $rplace:expr))*] [$(($ivr:literal $ity:ty, $iplace:expr))*] [$(($xvr:literal $xarray:ident $xindex:literal))*]) => {
         /// The Real variable `vr` of this group.
         #[$inline]
         #[allow(dead_code, unreachable_code)]
@@ -480,6 +515,7 @@ macro_rules! variables {
         #[$inline]
         #[allow(dead_code, unreachable_code)]
         pub fn set($owner: &mut $ty, vr: $crate::ValueReference, value: f64) -> bool {
+            $crate::variables!(@set_element $owner vr value [$(($xvr $xarray $xindex))*]);
             match vr {
                 $($rvr => $rplace = value,)*
                 _ => return false,
