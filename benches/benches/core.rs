@@ -53,7 +53,7 @@ fn plant(c: &mut Criterion) {
             .unwrap(),
     );
     for (name, h) in [("1ms", 1e-3), ("10ms", 1e-2)] {
-        let mut p = start.clone();
+        let mut p = start;
         c.bench_function(&format!("core/plant do_step {name}"), |b| {
             b.iter_custom(|iters| {
                 common::chunked(

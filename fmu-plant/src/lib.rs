@@ -33,7 +33,7 @@ pub const STATES: [ValueReference; PLANT_COORDINATES] =
     fmi_core::table::state_value_references(VARIABLES);
 
 /// The plant instance data: parameters, held inputs, the core plant.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct PlantModel {
     params: PlantParams,
     inputs: PlantInputs,

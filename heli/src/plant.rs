@@ -230,7 +230,9 @@ pub fn plant_derivative<T: Real>(
 }
 
 /// The plant with its discrete state (whether the mass has dropped).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// (`Copy`, so that its clone, an FMU state's, is one copy rather than the
+/// field-wise clone derived for the generic `PlantState`.)
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
     pub params: PlantParams,
     pub state: PlantState,
