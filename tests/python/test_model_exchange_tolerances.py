@@ -73,7 +73,7 @@ def test_closed_loop_holds_at_default_tolerances(controller_fmu, plant_fmu, cosi
     share = np.abs(pe - pe_cs) / (0.05 + 0.03 * pe_cs)
     if tol <= 1e-4:
         assert share.max() <= 1.0, (method, tol, drop, share.max(), t[np.argmax(share)])
-    else:  # 1e-3: reported, and it must not run away (measured <= 1.06)
+    else:  # 1e-3: reported, and it must not run away (measured <= 1.28)
         assert share.max() <= 3.0, (method, tol, drop, share.max())
 
 
