@@ -36,6 +36,15 @@ if [ "${HELI_FMU_WINDOWS:-1}" != 0 ]; then
   fi
 fi
 
+# Debian's python3 has no ensurepip (so no venv) without python3-venv; the
+# fuzz targets compile libFuzzer's C++.
+packages=()
+python3 -c 'import ensurepip' 2>/dev/null || packages+=("python3-venv")
+command -v c++ >/dev/null || packages+=(g++)
+if [ ${#packages[@]} -gt 0 ]; then
+  echo "setup: installing ${packages[*]}"
+  apt_install "${packages[@]}"
+fi
 if [ ! -x .venv/bin/python ]; then
   echo "setup: creating .venv"
   python3 -m venv .venv
