@@ -24,7 +24,7 @@ pub mod xml;
 
 pub use instance::Instance;
 pub use machine::{FmuType, State};
-pub use model::{DefaultExperiment, Model, ModelError, ModelInfo, Terminal};
+pub use model::{spread_seed, DefaultExperiment, Model, ModelError, ModelInfo, Terminal};
 pub use status::Status;
 pub use table::guid;
 pub use variable::{Causality, Initial, Kind, ValueReference, VarType, Variability, Variable};

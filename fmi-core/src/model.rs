@@ -229,3 +229,28 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
         None
     }
 }
+
+/// Spread the seed of a directional-derivative request over the knowns, for
+/// a model that evaluates its physics once in dual numbers: the seed of the
+/// continuous state `states[k]` goes into `dx[k]`, that of an input into the
+/// place `input` finds for it in `du`. A known that is neither is an error
+/// (the layer has checked the request against ModelStructure before).
+pub fn spread_seed<M: Model, U>(
+    knowns: &[ValueReference],
+    seed: &[f64],
+    states: &[ValueReference],
+    dx: &mut [f64],
+    du: &mut U,
+    input: fn(&mut U, ValueReference) -> Option<&mut f64>,
+) -> Result<(), ModelError> {
+    for (&vr, &ds) in knowns.iter().zip(seed) {
+        let place = match states.iter().position(|&state| state == vr) {
+            Some(k) => &mut dx[k],
+            None => {
+                input(du, vr).ok_or_else(|| ModelError::unknown(M::INFO.model_identifier, vr))?
+            }
+        };
+        *place += ds;
+    }
+    Ok(())
+}

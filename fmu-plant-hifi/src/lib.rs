@@ -10,7 +10,9 @@
 //! also checks the XML against `modelDescription/HeliPlant.xml`); the
 //! derivatives and the hi-fi rows follow.
 
-use fmi_core::{DefaultExperiment, Model, ModelError, ModelInfo, ValueReference, Variable};
+use fmi_core::{
+    spread_seed, DefaultExperiment, Model, ModelError, ModelInfo, ValueReference, Variable,
+};
 use heli::hifi::{
     coordinate_rate, HiFiCoordinates, HiFiInputs, HiFiParams, HiFiPlant, HiFiState, SensorParams,
     Sensors, HIFI_COORDINATES,
@@ -163,6 +165,16 @@ impl Clone for PlantHiFiModel {
         self.time = source.time;
         self.initialized = source.initialized;
         self.stepped = source.stepped;
+    }
+}
+
+/// Where an input of the hi-fi plant (the wind or the plant interface's) is
+/// stored in `u`.
+fn input_slot(u: &mut HiFiInputs, vr: ValueReference) -> Option<&mut f64> {
+    if wind::contains(vr) {
+        wind::slot(u, vr)
+    } else {
+        inputs::slot(&mut u.plant, vr)
     }
 }
 
@@ -372,14 +384,14 @@ impl Model for PlantHiFiModel {
         let x = s.coordinates(&self.attitude.quaternion(&s.body.r));
         let mut dx = HiFiCoordinates::zeros();
         let mut du = HiFiInputs::zeros();
-        for (&vr, &ds) in knowns.iter().zip(seed) {
-            let slot = match STATES.iter().position(|&state| state == vr) {
-                Some(k) => Some(&mut dx[k]),
-                None if wind::contains(vr) => wind::slot(&mut du, vr),
-                None => inputs::slot(&mut du.plant, vr),
-            };
-            *slot.ok_or_else(|| ModelError::unknown(Self::INFO.model_identifier, vr))? += ds;
-        }
+        spread_seed::<Self, _>(
+            knowns,
+            seed,
+            &STATES,
+            dx.as_mut_slice(),
+            &mut du,
+            input_slot,
+        )?;
         let (state, q) = HiFiState::from_coordinates(&x.zip_map(&dx, Dual64::new));
         let u = self.inputs.along(&du);
         let rate = coordinate_rate(&state, &q, &self.plant.derivative(&state, &u));

@@ -3,7 +3,9 @@
 //! This crate is the variable table and the `Model` impl over `heli::Plant`;
 //! the FMI layers do the rest.
 
-use fmi_core::{DefaultExperiment, Model, ModelError, ModelInfo, ValueReference, Variable};
+use fmi_core::{
+    spread_seed, DefaultExperiment, Model, ModelError, ModelInfo, ValueReference, Variable,
+};
 use heli::plant::{
     coordinate_rate, plant_derivative, Plant, PlantCoordinates, PlantInputs, PlantState,
     PLANT_COORDINATES,
@@ -195,15 +197,14 @@ impl Model for PlantModel {
         let x = s.coordinates(&self.attitude.quaternion(&s.r));
         let mut dx = PlantCoordinates::zeros();
         let mut du = PlantInputs::zeros();
-        for (&vr, &ds) in knowns.iter().zip(seed) {
-            match STATES.iter().position(|&state| state == vr) {
-                Some(k) => dx[k] += ds,
-                None => {
-                    *inputs::slot(&mut du, vr)
-                        .ok_or_else(|| ModelError::unknown(Self::INFO.model_identifier, vr))? += ds
-                }
-            }
-        }
+        spread_seed::<Self, _>(
+            knowns,
+            seed,
+            &STATES,
+            dx.as_mut_slice(),
+            &mut du,
+            inputs::slot,
+        )?;
         let (state, q) = PlantState::from_coordinates(&x.zip_map(&dx, Dual64::new));
         let u = self.inputs.along(&du);
         let mass = self.plant.mass();
