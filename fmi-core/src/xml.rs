@@ -82,6 +82,24 @@ pub fn checked_variables<M: Model>() -> &'static [Variable] {
     M::INFO.variables
 }
 
+/// The attributes of a variable's element alike in both versions, each
+/// with a leading space: name, valueReference, description, causality,
+/// variability and, where it has one, initial.
+pub fn common_attributes(v: &Variable) -> String {
+    let mut a = format!(
+        r#" name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
+        esc(v.name),
+        v.value_reference,
+        esc(v.description),
+        causality(v.causality),
+        variability(v.variability)
+    );
+    if let Some(ini) = v.initial {
+        let _ = write!(a, r#" initial="{}""#, initial(ini));
+    }
+    a
+}
+
 /// The `LogCategories` and `DefaultExperiment` elements, alike in both
 /// versions.
 pub fn log_categories_and_default_experiment(w: &mut String, info: &ModelInfo) {

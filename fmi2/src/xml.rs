@@ -3,8 +3,8 @@
 use std::fmt::Write;
 
 use fmi_core::xml::{
-    base_unit_attributes, causality, checked_variables, esc, initial, initial_unknowns,
-    log_categories_and_default_experiment, num, sorted_dependencies, used_units, variability,
+    base_unit_attributes, checked_variables, common_attributes, esc, initial_unknowns,
+    log_categories_and_default_experiment, num, sorted_dependencies, used_units,
 };
 use fmi_core::{table, Causality, Model, VarType, Variable};
 
@@ -76,18 +76,7 @@ pub fn model_description<M: Model>() -> String {
     let starts = table::starts::<M>();
     for (i, (v, start)) in vars.iter().zip(starts).enumerate() {
         let _ = writeln!(w, "    <!-- {} -->", i + 1);
-        let _ = write!(
-            w,
-            r#"    <ScalarVariable name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
-            esc(v.name),
-            v.value_reference,
-            esc(v.description),
-            causality(v.causality),
-            variability(v.variability)
-        );
-        if let Some(ini) = v.initial {
-            let _ = write!(w, r#" initial="{}""#, initial(ini));
-        }
+        let _ = write!(w, "    <ScalarVariable{}", common_attributes(v));
         let _ = writeln!(w, ">");
         let mut attrs = String::new();
         let int = v.var_type == VarType::Integer;

@@ -5,8 +5,8 @@
 use std::fmt::Write;
 
 use fmi_core::xml::{
-    base_unit_attributes, causality, checked_variables, esc, initial, initial_unknowns,
-    log_categories_and_default_experiment, num, sorted_dependencies, used_units, variability,
+    base_unit_attributes, checked_variables, common_attributes, esc, initial_unknowns,
+    log_categories_and_default_experiment, num, sorted_dependencies, used_units,
 };
 use fmi_core::{table, Causality, Model, VarType, Variable};
 
@@ -104,18 +104,7 @@ pub fn model_description<M: Model>() -> String {
     for (v, start) in vars.iter().zip(starts) {
         let int = v.var_type == VarType::Integer;
         let tag = if int { "Int32" } else { "Float64" };
-        let _ = write!(
-            w,
-            r#"    <{tag} name="{}" valueReference="{}" description="{}" causality="{}" variability="{}""#,
-            esc(v.name),
-            v.value_reference,
-            esc(v.description),
-            causality(v.causality),
-            variability(v.variability)
-        );
-        if let Some(ini) = v.initial {
-            let _ = write!(w, r#" initial="{}""#, initial(ini));
-        }
+        let _ = write!(w, "    <{tag}{}", common_attributes(v));
         let fmt_num = |x: f64| if int { format!("{}", x as i64) } else { num(x) };
         if let Some(u) = v.unit {
             let _ = write!(w, r#" declaredType="{}""#, esc(u));
