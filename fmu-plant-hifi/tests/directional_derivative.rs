@@ -5,21 +5,8 @@
 
 use fmi_master::raw::RawFmu;
 use fmi_master::testkit::{self, Point};
+use heli::hifi::Rng;
 use heli_plant_hifi::{PlantHiFiModel, STATES};
-
-/// A deterministic uniform stream in [lo, hi) (SplitMix64).
-struct Uniform(u64);
-
-impl Uniform {
-    fn next(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        lo + (hi - lo) * (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// Hover at the input starts (no air speed: the drag's |v| v at 0), then 20
 /// random states and inputs inside the limits (the limits' kinks are not
@@ -29,7 +16,7 @@ fn points(fmu: &RawFmu) -> Vec<Point> {
         5.0, 5.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
     ];
     hover.extend([0.0, 0.0, 80.442, 6.921]);
-    let mut rng = Uniform(29);
+    let mut rng = Rng::new(29, 0);
     let ranges: Vec<(u32, f64, f64)> = [
         ("T_m", 60.0, 100.0),
         ("T_t", 4.0, 10.0),
@@ -50,21 +37,21 @@ fn points(fmu: &RawFmu) -> Vec<Point> {
     .collect();
     assert_eq!(ranges.len(), fmu.vrs("input").len(), "every input");
     let random = (0..20).map(|_| {
-        let mut states: Vec<f64> = (0..13).map(|_| rng.next(-3.0, 3.0)).collect();
+        let mut states: Vec<f64> = (0..13).map(|_| rng.uniform_in(-3.0, 3.0)).collect();
         for q in &mut states[6..10] {
-            *q = rng.next(-1.0, 1.0);
+            *q = rng.uniform_in(-1.0, 1.0);
         }
         states.extend([
-            rng.next(-0.3, 0.3),
-            rng.next(-0.3, 0.3),
-            rng.next(60.0, 100.0),
-            rng.next(4.0, 10.0),
+            rng.uniform_in(-0.3, 0.3),
+            rng.uniform_in(-0.3, 0.3),
+            rng.uniform_in(60.0, 100.0),
+            rng.uniform_in(4.0, 10.0),
         ]);
         Point {
             states,
             inputs: ranges
                 .iter()
-                .map(|&(vr, lo, hi)| (vr, rng.next(lo, hi)))
+                .map(|&(vr, lo, hi)| (vr, rng.uniform_in(lo, hi)))
                 .collect(),
         }
     });

@@ -5,21 +5,8 @@
 
 use fmi_master::raw::{RawFmu, RawInstance, Status, CS, ERROR, ME, OK};
 use fmi_master::testkit::{self, Point};
+use heli::hifi::Rng;
 use heli_plant::{PlantModel, STATES};
-
-/// A deterministic uniform stream in [lo, hi) (SplitMix64).
-struct Uniform(u64);
-
-impl Uniform {
-    fn next(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^= z >> 31;
-        lo + (hi - lo) * (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 fn fmu() -> RawFmu {
     RawFmu::linked(fmi_master::linked_fns!(heli_plant))
@@ -34,7 +21,7 @@ fn points(fmu: &RawFmu) -> Vec<Point> {
         ],
         inputs: vec![],
     };
-    let mut rng = Uniform(17);
+    let mut rng = Rng::new(17, 0);
     let inputs = fmu.vrs("input");
     let ranges = [
         (60.0, 100.0),
@@ -49,16 +36,16 @@ fn points(fmu: &RawFmu) -> Vec<Point> {
         (-0.5, 0.5),
     ];
     let random = (0..20).map(|_| {
-        let mut states: Vec<f64> = (0..13).map(|_| rng.next(-3.0, 3.0)).collect();
+        let mut states: Vec<f64> = (0..13).map(|_| rng.uniform_in(-3.0, 3.0)).collect();
         for q in &mut states[6..10] {
-            *q = rng.next(-1.0, 1.0);
+            *q = rng.uniform_in(-1.0, 1.0);
         }
         Point {
             states,
             inputs: inputs
                 .iter()
                 .zip(ranges)
-                .map(|(&vr, (lo, hi))| (vr, rng.next(lo, hi)))
+                .map(|(&vr, (lo, hi))| (vr, rng.uniform_in(lo, hi)))
                 .collect(),
         }
     });
