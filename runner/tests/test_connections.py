@@ -1,6 +1,6 @@
 import pytest
 
-from heli_cosim.cli import main
+from heli_cosim.cli.cosim import main
 from heli_cosim.connections import build_connections, load_side, output_columns
 from heli_cosim.errors import MissingVariablesError
 from heli_cosim.instances import prepare

@@ -6,7 +6,7 @@ from typing import Any
 import numpy as np
 import pytest
 
-from heli_cosim.cli import main
+from heli_cosim.cli.cosim import main
 from heli_cosim.connections import build_connections, load_side
 from heli_cosim.cosim import cosim_instances
 from heli_cosim.errors import ParameterError, RunnerError

@@ -10,7 +10,7 @@ import warnings
 import numpy as np
 import pytest
 
-from heli_cosim.cli import main
+from heli_cosim.cli.cosim import main
 from heli_cosim.connections import Side, load_side
 from heli_cosim.cosim import cosim_instances, input_derivative_order
 from heli_cosim.errors import RunnerError

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from heli_cosim import run_cosim, run_model_exchange
-from heli_cosim.cli import main
+from heli_cosim.cli.cosim import main
 from heli_cosim.summary import e_R_norm, summarize
 from heli_cosim.testing import skip_unless_ci
 

@@ -38,7 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from . import cli
+    from .cli import cosim as cli
 
     args, rest = build_parser().parse_known_args(argv)
     quiet = ["--quiet"] if args.quiet else []

@@ -12,15 +12,15 @@ import warnings
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any, TextIO
 
-from .connections import load_side
-from .cosim import MAX_INPUT_DERIVATIVES
-from .errors import RunnerError
-from .fmi import FmiVersion, Interface
-from .instances import prepare
-from .modelexchange import METHODS
+from ..connections import load_side
+from ..cosim import MAX_INPUT_DERIVATIVES
+from ..errors import RunnerError
+from ..fmi import FmiVersion, Interface
+from ..instances import prepare
+from ..modelexchange import METHODS
 
 if TYPE_CHECKING:
-    from .report import FlownRun
+    from ..report import FlownRun
 
 DEFAULT_FMUS = {"controller": "dist/HeliController.fmu", "plant": "dist/HeliPlant.fmu"}
 
@@ -128,10 +128,10 @@ def _fly(
     args: argparse.Namespace, say: Callable[..., None], exit_stack: contextlib.ExitStack,
     flown: list[FlownRun] | None = None,
 ) -> int:
-    from .cosim import experiment_times, input_derivative_order, run_cosim
-    from .modelexchange import run_model_exchange
-    from .ssp import load_ssp, read_ssv
-    from .summary import kappa_f, summarize, to_markdown, write_csv, write_summary
+    from ..cosim import experiment_times, input_derivative_order, run_cosim
+    from ..modelexchange import run_model_exchange
+    from ..ssp import load_ssp, read_ssv
+    from ..summary import kappa_f, summarize, to_markdown, write_csv, write_summary
 
     params: list[str] = []
     chosen = None
@@ -221,10 +221,10 @@ def _fly(
     write_summary(summary, args.out)
     written = [csv_path, os.path.join(args.out, "summary.json"), os.path.join(args.out, "summary.md")]
     if not args.no_plots:
-        from .plots import make_plots, units_of
+        from ..plots import make_plots, units_of
 
         written += make_plots(names, data, args.out, kappa_f=kappa, units=units_of(controller, plant))
-    from .report.run import report_run
+    from ..report.run import report_run
 
     run, report = report_run(args.out, chosen, setup, names, data, summary)
     written.append(report)

@@ -1,0 +1,44 @@
+"""What every console script shares: how it ends on an error, and where the
+library's messages go."""
+
+from __future__ import annotations
+
+import logging
+import sys
+from collections.abc import Callable
+
+from ..errors import RunnerError
+
+INTERRUPTED = 130
+
+
+def configure_logging(quiet: bool) -> None:
+    """The library logs through `logging` (logger `heli_cosim`); a command
+    shows its INFO lines on stdout as they are, warnings and errors on stderr."""
+    root = logging.getLogger("heli_cosim")
+    root.handlers.clear()
+    root.propagate = False
+    root.setLevel(logging.WARNING if quiet else logging.INFO)
+    info = logging.StreamHandler(sys.stdout)
+    info.addFilter(lambda r: r.levelno < logging.WARNING)
+    info.setFormatter(logging.Formatter("%(message)s"))
+    problems = logging.StreamHandler(sys.stderr)
+    problems.setLevel(logging.WARNING)
+    problems.setFormatter(logging.Formatter("%(levelname)s: %(message)s".replace("%(levelname)s", "warning")))
+    root.addHandler(info)
+    root.addHandler(problems)
+
+
+def run(prog: str, body: Callable[[], int], interrupted: Callable[[], str] | None = None) -> int:
+    """`body()`'s exit code; a RunnerError becomes `prog: error: message` on
+    stderr and its exit code, Ctrl-C `prog: interrupted` (and what
+    `interrupted()` adds) and 130."""
+    try:
+        return body()
+    except RunnerError as e:
+        print(f"{prog}: error: {e}", file=sys.stderr)
+        return e.exit_code
+    except KeyboardInterrupt:
+        more = interrupted() if interrupted is not None else ""
+        print(f"{prog}: interrupted{'; ' + more if more else ''}", file=sys.stderr)
+        return INTERRUPTED
