@@ -37,7 +37,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from heli_cosim.campaign.spec import load, spec_value
-from heli_cosim.cli import main as heli_cosim
+from heli_cosim.cli.cosim import main as heli_cosim
 from heli_cosim.summary import flat_metrics
 
 BIN = Path(sys.executable).parent

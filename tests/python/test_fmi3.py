@@ -28,7 +28,7 @@ import numpy as np
 import pytest
 
 import heli_cosim
-from heli_cosim.cli import main
+from heli_cosim.cli.cosim import main
 
 ME_PARAMS = ["plant.mass_drop_time=11"]
 ME_STOP = 12.0

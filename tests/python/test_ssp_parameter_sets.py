@@ -18,7 +18,7 @@ import zipfile
 import pytest
 from fmpy.ssp.ssd import read_ssd
 
-from heli_cosim.cli import main as heli_cosim
+from heli_cosim.cli.cosim import main as heli_cosim
 from heli_cosim.summary import flat_metrics
 
 GAINS = (

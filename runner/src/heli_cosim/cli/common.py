@@ -24,9 +24,16 @@ def configure_logging(quiet: bool) -> None:
     info.setFormatter(logging.Formatter("%(message)s"))
     problems = logging.StreamHandler(sys.stderr)
     problems.setLevel(logging.WARNING)
-    problems.setFormatter(logging.Formatter("%(levelname)s: %(message)s".replace("%(levelname)s", "warning")))
+    problems.setFormatter(_Lowercase("%(levelname)s: %(message)s"))
     root.addHandler(info)
     root.addHandler(problems)
+
+
+class _Lowercase(logging.Formatter):
+    """`warning: ...`, `error: ...`, as the commands' own messages read."""
+
+    def format(self, record: logging.LogRecord) -> str:
+        return super().format(record).replace(record.levelname, record.levelname.lower(), 1)
 
 
 def run(prog: str, body: Callable[[], int], interrupted: Callable[[], str] | None = None) -> int:
