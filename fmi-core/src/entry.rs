@@ -18,6 +18,7 @@ use std::ptr;
 
 use crate::guard::{c_str, call, null_arg, out, panic_message, slice, slice_mut, Handle};
 use crate::instance::Instance;
+use crate::intermediate::{self, IntermediateLink, IntermediateUpdate};
 use crate::logging::{Category, LogSink, Logger};
 use crate::machine::{mask, Allowed, FmuType};
 use crate::model::Model;
@@ -74,6 +75,7 @@ pub unsafe fn instantiate<M: Model>(
     ty: Result<FmuType, String>,
     logging_on: bool,
     sink: Box<dyn LogSink>,
+    intermediate: Option<Intermediate>,
 ) -> Handle {
     let checked = catch_unwind(AssertUnwindSafe(|| {
         let err = |name: &str, args: std::fmt::Arguments<'_>| {
@@ -107,17 +109,41 @@ pub unsafe fn instantiate<M: Model>(
                 ),
             );
         }
-        Some((name, ty))
+        let link = match intermediate {
+            None => None,
+            Some(Intermediate {
+                update,
+                required,
+                n_required,
+            }) => {
+                // SAFETY: `required` has `n_required` elements per the contract.
+                let Some(required) = (unsafe { slice(required, n_required) }) else {
+                    return err(
+                        &name,
+                        format_args!("{f}: requiredIntermediateVariables is a null pointer"),
+                    );
+                };
+                match IntermediateLink::new::<M>(f, update, required) {
+                    Ok(link) => Some(link),
+                    Err(why) => return err(&name, format_args!("{why}")),
+                }
+            }
+        };
+        Some((name, ty, link))
     }));
     let checked = checked.and_then(|c| {
-        c.map(|(name, ty)| catch_unwind(M::new).map(|m| (name, ty, m)))
+        c.map(|(name, ty, link)| catch_unwind(M::new).map(|m| (name, ty, link, m)))
             .transpose()
     });
     match checked {
-        Ok(Some((name, ty, model))) => {
+        Ok(Some((name, ty, link, model))) => {
             let guid_hash = table::fnv1a64(table::FNV_OFFSET, token.as_bytes());
             let log = Logger::new(sink, &name, logging_on);
-            Box::into_raw(Box::new(Instance::new(log, ty, guid_hash, model))).cast()
+            let mut instance = Instance::new(log, ty, guid_hash, model);
+            if let Some(link) = link {
+                instance.link_intermediate(link);
+            }
+            Box::into_raw(Box::new(instance)).cast()
         }
         Ok(None) => ptr::null_mut(),
         Err(payload) => {
@@ -134,9 +160,24 @@ pub unsafe fn instantiate<M: Model>(
     }
 }
 
-/// Free the instance behind `c` (null: nothing).
+/// What a master gives for Intermediate Update Mode at instantiation (FMI
+/// 3.0 Co-Simulation): its callback and the inputs it sets there.
+pub struct Intermediate {
+    pub update: Box<dyn IntermediateUpdate>,
+    pub required: *const ValueReference,
+    pub n_required: usize,
+}
+
+/// Free the instance behind `c` (null: nothing; refused from inside its own
+/// step).
 pub unsafe fn free_instance<M: Model>(c: Handle) {
     if c.is_null() {
+        return;
+    }
+    if M::INTERMEDIATE_INPUTS
+        && intermediate::with_session(c.cast_const().cast(), |s| s.refuse_call("fmi3FreeInstance"))
+            .is_some()
+    {
         return;
     }
     let _ = catch_unwind(AssertUnwindSafe(|| {
@@ -255,6 +296,44 @@ pub unsafe fn set_values<M: Model, T>(
     };
     // SAFETY: forwarded module contract.
     unsafe { call::<M>(c, Allowed::both(f, mask::SET), body) }
+}
+
+/// [`set_values`] of Real values that, from inside the instance's own step
+/// (the master's intermediate-update callback), go to the step instead.
+#[inline(always)]
+pub unsafe fn set_reals<M: Model>(
+    c: Handle,
+    f: &'static str,
+    args: &ValueArgs,
+    vr: *const ValueReference,
+    nvr: usize,
+    values: *const f64,
+    n_values: Option<usize>,
+) -> Status {
+    if M::INTERMEDIATE_INPUTS {
+        let in_step = intermediate::with_session(c.cast_const().cast(), |s| {
+            if let Some(n) = n_values.filter(|&n| n != nvr) {
+                return s.refuse(format!(
+                    "{f}: nValues is {n} but nValueReferences is {nvr} (every variable is a scalar)"
+                ));
+            }
+            // SAFETY: `vr` and `values` have `nvr` elements per the contract.
+            match unsafe { (slice(vr, nvr), slice(values, nvr)) } {
+                (Some(vrs), Some(values)) => s.set_reals::<M>(f, vrs, values),
+                (None, _) => s.refuse(format!("{f}: {} is a null pointer", args.vr)),
+                (_, None) => s.refuse(format!("{f}: {} is a null pointer", args.values)),
+            }
+        });
+        if let Some(status) = in_step {
+            return status;
+        }
+    }
+    // SAFETY: forwarded module contract.
+    unsafe {
+        set_values::<M, f64>(c, f, args, vr, nvr, values, n_values, |i, f, v, x| {
+            i.set_real(f, v, x)
+        })
+    }
 }
 
 /// A get or set function of a type no variable has (`m`: [`mask::GET`] or

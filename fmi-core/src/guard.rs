@@ -17,6 +17,7 @@ use std::ffi::{c_char, c_void, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::instance::Instance;
+use crate::intermediate;
 use crate::machine::Allowed;
 use crate::model::Model;
 use crate::status::{Status, ERROR};
@@ -93,6 +94,15 @@ pub unsafe fn call<M: Model>(
 ) -> Status {
     if c.is_null() {
         return ERROR;
+    }
+    if M::INTERMEDIATE_INPUTS {
+        // Inside this instance's own step (a call from the master's
+        // intermediate-update callback): the step holds the instance.
+        if let Some(refused) =
+            intermediate::with_session(c.cast_const().cast(), |s| s.refuse_call(a.name))
+        {
+            return refused;
+        }
     }
     let p = c.cast::<Instance<M>>();
     let r = catch_unwind(AssertUnwindSafe(|| {

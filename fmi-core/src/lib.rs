@@ -12,6 +12,8 @@ pub mod entry;
 #[allow(unsafe_code, clippy::missing_safety_doc)]
 pub mod guard;
 pub mod instance;
+#[allow(unsafe_code, clippy::missing_safety_doc)]
+pub mod intermediate;
 pub mod interpolation;
 pub mod logging;
 pub mod machine;
@@ -28,7 +30,9 @@ pub mod xml;
 
 pub use instance::Instance;
 pub use machine::{FmuType, State};
-pub use model::{spread_seed, DefaultExperiment, Model, ModelError, ModelInfo, Terminal};
+pub use model::{
+    spread_seed, DefaultExperiment, InputSource, Model, ModelError, ModelInfo, Terminal,
+};
 pub use status::Status;
 pub use table::guid;
 pub use variable::{Causality, Initial, Kind, ValueReference, VarType, Variability, Variable};

@@ -121,6 +121,11 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
     /// [`Model::set_input_derivative`] takes; above 0 the model interpolates
     /// its inputs over a step (FMI 2.0 canInterpolateInputs).
     const MAX_INPUT_DERIVATIVE_ORDER: i32 = 0;
+    /// Co-Simulation: whether the model takes its Real inputs at times
+    /// inside a step from the master ([`Model::do_step_intermediate`]; FMI
+    /// 3.0 providesIntermediateUpdate, every Real input
+    /// intermediateUpdate="true").
+    const INTERMEDIATE_INPUTS: bool = false;
 
     /// A fresh instance: every variable at its start value (the table has no
     /// starts of its own; the layer reads them from here).
@@ -170,6 +175,19 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
 
     /// Co-Simulation: advance from `t` by `h > 0` with inputs held.
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError>;
+    /// Co-Simulation: advance from `t` by `h > 0` asking `source` for the
+    /// Real inputs at each time in (t, t + h] where the model evaluates them,
+    /// in non-decreasing order; the inputs at `t` are the ones set before the
+    /// step. Default: inputs held ([`Model::do_step`]).
+    fn do_step_intermediate(
+        &mut self,
+        t: f64,
+        h: f64,
+        source: &mut dyn InputSource,
+    ) -> Result<(), ModelError> {
+        let _ = source;
+        self.do_step(t, h)
+    }
 
     /// Model Exchange: set the independent variable. Default: the model does
     /// not depend on time between events.
@@ -267,6 +285,15 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
     fn take_warning(&mut self) -> Option<String> {
         None
     }
+}
+
+/// Where a model's Real inputs inside a Co-Simulation step come from
+/// ([`Model::do_step_intermediate`]): the master, asked through the FMI
+/// version's callback.
+pub trait InputSource {
+    /// The inputs at `time`: `apply(vr, value)` for each Real input the
+    /// master gave anew (the others keep their values).
+    fn inputs_at(&mut self, time: f64, apply: &mut dyn FnMut(ValueReference, f64));
 }
 
 /// Spread the seed of a directional-derivative request over the knowns, for

@@ -142,6 +142,7 @@ pub unsafe fn fmi2Instantiate<M: Model>(
             ty,
             logging_on != 0,
             Box::new(logger),
+            None,
         )
     }
 }

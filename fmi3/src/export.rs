@@ -20,8 +20,11 @@ use std::ffi::{c_char, CStr, CString};
 use std::panic::catch_unwind;
 use std::ptr;
 
-use fmi_core::entry::{self, DerivativeArrays, DerivativeRequest, TokenNames, ValueArgs};
+use fmi_core::entry::{
+    self, DerivativeArrays, DerivativeRequest, Intermediate, TokenNames, ValueArgs,
+};
 use fmi_core::guard::{self, null_arg, out};
+use fmi_core::intermediate::IntermediateUpdate;
 use fmi_core::logging::{c_message, LogSink};
 use fmi_core::machine::{mask, Allowed, FmuType};
 use fmi_core::status::{Status, ERROR, OK};
@@ -58,6 +61,44 @@ impl LogSink for Fmi3Logger {
                 status as sys::fmi3Status,
                 category.as_ptr(),
                 message.as_ptr(),
+            );
+        }
+    }
+}
+
+/// The master's fmi3IntermediateUpdateCallback with its instanceEnvironment.
+struct Fmi3IntermediateUpdate {
+    callback: unsafe extern "C" fn(
+        sys::fmi3InstanceEnvironment,
+        f64,
+        sys::fmi3Boolean,
+        sys::fmi3Boolean,
+        sys::fmi3Boolean,
+        sys::fmi3Boolean,
+        *mut sys::fmi3Boolean,
+        *mut f64,
+    ),
+    environment: sys::fmi3InstanceEnvironment,
+}
+
+impl IntermediateUpdate for Fmi3IntermediateUpdate {
+    fn request_inputs(&self, time: f64) {
+        // canReturnEarly is false: the master's answer to these is not read.
+        let (mut early_return_requested, mut early_return_time) = (false, time);
+        // SAFETY: `callback` is the master's fmi3IntermediateUpdateCallback,
+        // valid for the instance's lifetime per the FMI 3.0 standard, called
+        // from inside fmi3DoStep with the master's own environment and two
+        // writable outputs alive for the call.
+        unsafe {
+            (self.callback)(
+                self.environment,
+                time,
+                true,  // intermediateVariableSetRequested
+                false, // intermediateVariableGetAllowed: no intermediate outputs
+                false, // intermediateStepFinished: an RK4 stage, not an accepted step
+                false, // canReturnEarly
+                &mut early_return_requested,
+                &mut early_return_time,
             );
         }
     }
@@ -106,6 +147,7 @@ unsafe fn instantiate<M: Model>(
     logging_on: sys::fmi3Boolean,
     environment: sys::fmi3InstanceEnvironment,
     log_message: sys::fmi3LogMessageCallback,
+    intermediate: Option<Intermediate>,
 ) -> Inst {
     let Some(callback) = log_message else {
         return ptr::null_mut();
@@ -129,6 +171,7 @@ unsafe fn instantiate<M: Model>(
             ty,
             logging_on,
             Box::new(logger),
+            intermediate,
         )
     };
     if !c.is_null() {
@@ -161,6 +204,7 @@ pub unsafe fn fmi3InstantiateModelExchange<M: Model>(
             logging_on,
             environment,
             log_message,
+            None,
         )
     }
 }
@@ -174,12 +218,22 @@ pub unsafe fn fmi3InstantiateCoSimulation<M: Model>(
     logging_on: sys::fmi3Boolean,
     event_mode_used: sys::fmi3Boolean,
     _early_return_allowed: sys::fmi3Boolean,
-    _required_intermediate_variables: *const Vr,
-    _n_required_intermediate_variables: usize,
+    required_intermediate_variables: *const Vr,
+    n_required_intermediate_variables: usize,
     environment: sys::fmi3InstanceEnvironment,
     log_message: sys::fmi3LogMessageCallback,
-    _intermediate_update: sys::fmi3IntermediateUpdateCallback,
+    intermediate_update: sys::fmi3IntermediateUpdateCallback,
 ) -> Inst {
+    // Without the callback there is no Intermediate Update Mode, and the
+    // list has nothing to name.
+    let intermediate = intermediate_update.map(|callback| Intermediate {
+        update: Box::new(Fmi3IntermediateUpdate {
+            callback,
+            environment,
+        }),
+        required: required_intermediate_variables,
+        n_required: n_required_intermediate_variables,
+    });
     let ty = if event_mode_used {
         Err("eventModeUsed is true but the FMU has no event mode in Co-Simulation (hasEventMode=\"false\")".into())
     } else {
@@ -196,6 +250,7 @@ pub unsafe fn fmi3InstantiateCoSimulation<M: Model>(
             logging_on,
             environment,
             log_message,
+            intermediate,
         )
     }
 }
@@ -311,8 +366,21 @@ macro_rules! get_set {
 get_set! {
     fmi3GetFloat64 get_values *mut f64 => get_real;
     fmi3GetInt32 get_values *mut i32 => get_integer;
-    fmi3SetFloat64 set_values *const f64 => set_real;
     fmi3SetInt32 set_values *const i32 => set_integer;
+}
+
+/// Also from inside a step: the master's intermediate inputs.
+#[inline]
+pub unsafe fn fmi3SetFloat64<M: Model>(
+    c: Inst,
+    vr: *const Vr,
+    nvr: usize,
+    values: *const f64,
+    n_values: usize,
+) -> sys::fmi3Status {
+    let (f, n) = ("fmi3SetFloat64", Some(n_values));
+    // SAFETY: forwarded module contract.
+    unsafe { entry::set_reals::<M>(c, f, &ARGS, vr, nvr, values, n) as _ }
 }
 
 /// The get and set functions of the types no variable has: OK for no

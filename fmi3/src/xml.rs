@@ -64,8 +64,13 @@ pub fn model_description<M: Model>() -> String {
     );
     let _ = writeln!(
         w,
-        r#"  <CoSimulation modelIdentifier="{id}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="{dd}"{outputs} hasEventMode="false"/>"#,
+        r#"  <CoSimulation modelIdentifier="{id}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="{dd}"{outputs}{intermediate} hasEventMode="false"/>"#,
         outputs = max_output_derivative_order::<M>(),
+        intermediate = if M::INTERMEDIATE_INPUTS {
+            r#" providesIntermediateUpdate="true""#
+        } else {
+            ""
+        },
     );
 
     // Every unit used, and s of the independent variable, in catalogue order.
@@ -107,6 +112,9 @@ pub fn model_description<M: Model>() -> String {
         let int = v.var_type == VarType::Integer;
         let tag = if int { "Int32" } else { "Float64" };
         let _ = write!(w, "    <{tag}{}", common_attributes(v));
+        if M::INTERMEDIATE_INPUTS && !int && v.causality == Causality::Input {
+            let _ = write!(w, r#" intermediateUpdate="true""#);
+        }
         let fmt_num = |x: f64| if int { format!("{}", x as i64) } else { num(x) };
         if let Some(u) = v.unit {
             let _ = write!(w, r#" declaredType="{}""#, esc(u));

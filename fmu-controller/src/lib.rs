@@ -5,7 +5,11 @@
 //! `heli::Controller`; the FMI layers do the rest.
 
 use fmi_core::instance::time_eps;
-use fmi_core::{DefaultExperiment, Model, ModelError, ModelInfo, ValueReference, Variable};
+use std::cell::RefCell;
+
+use fmi_core::{
+    DefaultExperiment, InputSource, Model, ModelError, ModelInfo, ValueReference, Variable,
+};
 use heli::controller::{ControlOutput, ControllerState, ControllerVector, CONTROLLER_STATES};
 use heli::sim::PAPER_SCENARIO as S;
 use heli::{Controller, ControllerParams, Measurement, RefPoint, ReferenceKind};
@@ -406,6 +410,7 @@ impl Model for ControllerModel {
     };
     const NUMBER_OF_STATES: usize = CONTROLLER_STATES;
     const MAX_INPUT_DERIVATIVE_ORDER: i32 = 2;
+    const INTERMEDIATE_INPUTS: bool = true;
 
     fn new() -> Self {
         let params = ControllerParams::default();
@@ -509,6 +514,42 @@ impl Model for ControllerModel {
             self.extrapolating = false;
         }
         stepped.map_err(ModelError::from_display)?;
+        self.time = t + h;
+        self.outputs = None;
+        self.measuring = true;
+        Ok(())
+    }
+
+    fn do_step_intermediate(
+        &mut self,
+        t: f64,
+        h: f64,
+        source: &mut dyn InputSource,
+    ) -> Result<(), ModelError> {
+        // The master's inputs at each RK4 stage time after t (FMI 3.0
+        // Intermediate Update Mode; the counterpart of FMI 2.0's input
+        // derivatives, the master extrapolating): asked once per time, as
+        // the stages of a substep share their middle and the last stage is
+        // the next substep's first.
+        let asked = RefCell::new((self.inputs, t));
+        let source = RefCell::new(source);
+        let stepped = self.controller.do_step_varying(t, h, |s| {
+            let (values, last) = &mut *asked.borrow_mut();
+            let time = t + s;
+            if time != *last {
+                *last = time;
+                source.borrow_mut().inputs_at(time, &mut |vr, x| {
+                    if let Some(i) = inputs::index(vr) {
+                        values[i] = x;
+                    }
+                });
+            }
+            let u = inputs_of(values);
+            (u.meas, u.external)
+        });
+        stepped.map_err(ModelError::from_display)?;
+        // The values set last remain the inputs (FMI 3.0).
+        self.inputs = asked.into_inner().0;
         self.time = t + h;
         self.outputs = None;
         self.measuring = true;

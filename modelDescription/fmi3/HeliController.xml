@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="HeliController" instantiationToken="{62f061ec-ba26-5be6-f9ed-4339e6279745}" description="Adaptive hierarchical trajectory-tracking controller for a model-scaled helicopter (Zou, Nonlinear Dynamics 2015): position loop (14)-(15), command attitude (21), attitude loop (25)-(29), allocation (38)" author="HeliFMU" version="0.1.0" generationTool="HeliFMU fmi3" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="heli_controller" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" needsCompletedIntegratorStep="false"/>
-  <CoSimulation modelIdentifier="heli_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" hasEventMode="false"/>
+  <CoSimulation modelIdentifier="heli_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesIntermediateUpdate="true" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -124,33 +124,33 @@
     <Float64 name="p_hover_z" valueReference="42" description="hover point z for reference = 2" causality="parameter" variability="fixed" initial="exact" declaredType="m" start="10.0"/>
     <Float64 name="solver_step" valueReference="43" description="largest RK4 substep of the internal states" causality="parameter" variability="fixed" initial="exact" declaredType="s" start="0.001"/>
     <Int32 name="reference" valueReference="50" description="reference trajectory: 0 = external inputs p_ref/v_ref/a_ref, 1 = the paper&apos;s lift and figure-eight, 2 = hover at p_hover" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="1"/>
-    <Float64 name="p_x" valueReference="100" description="measured position x, earth frame" causality="input" variability="continuous" declaredType="m" start="0.0"/>
-    <Float64 name="p_y" valueReference="101" description="measured position y, earth frame" causality="input" variability="continuous" declaredType="m" start="0.0"/>
-    <Float64 name="p_z" valueReference="102" description="measured position z (up), earth frame" causality="input" variability="continuous" declaredType="m" start="0.0"/>
-    <Float64 name="v_x" valueReference="103" description="measured velocity x, earth frame" causality="input" variability="continuous" declaredType="m/s" start="0.0"/>
-    <Float64 name="v_y" valueReference="104" description="measured velocity y, earth frame" causality="input" variability="continuous" declaredType="m/s" start="0.0"/>
-    <Float64 name="v_z" valueReference="105" description="measured velocity z, earth frame" causality="input" variability="continuous" declaredType="m/s" start="0.0"/>
-    <Float64 name="R_11" valueReference="106" description="measured rotation body to earth, row 1 column 1" causality="input" variability="continuous" start="1.0"/>
-    <Float64 name="R_12" valueReference="107" description="measured rotation body to earth, row 1 column 2" causality="input" variability="continuous" start="0.0"/>
-    <Float64 name="R_13" valueReference="108" description="measured rotation body to earth, row 1 column 3" causality="input" variability="continuous" start="0.0"/>
-    <Float64 name="R_21" valueReference="109" description="measured rotation body to earth, row 2 column 1" causality="input" variability="continuous" start="0.0"/>
-    <Float64 name="R_22" valueReference="110" description="measured rotation body to earth, row 2 column 2" causality="input" variability="continuous" start="1.0"/>
-    <Float64 name="R_23" valueReference="111" description="measured rotation body to earth, row 2 column 3" causality="input" variability="continuous" start="0.0"/>
-    <Float64 name="R_31" valueReference="112" description="measured rotation body to earth, row 3 column 1" causality="input" variability="continuous" start="0.0"/>
-    <Float64 name="R_32" valueReference="113" description="measured rotation body to earth, row 3 column 2" causality="input" variability="continuous" start="0.0"/>
-    <Float64 name="R_33" valueReference="114" description="measured rotation body to earth, row 3 column 3" causality="input" variability="continuous" start="1.0"/>
-    <Float64 name="omega_x" valueReference="115" description="measured body angular velocity x" causality="input" variability="continuous" declaredType="rad/s" start="0.0"/>
-    <Float64 name="omega_y" valueReference="116" description="measured body angular velocity y" causality="input" variability="continuous" declaredType="rad/s" start="0.0"/>
-    <Float64 name="omega_z" valueReference="117" description="measured body angular velocity z" causality="input" variability="continuous" declaredType="rad/s" start="0.0"/>
-    <Float64 name="p_ref_x" valueReference="118" description="external reference position x (reference = 0)" causality="input" variability="continuous" declaredType="m" start="0.0"/>
-    <Float64 name="p_ref_y" valueReference="119" description="external reference position y (reference = 0)" causality="input" variability="continuous" declaredType="m" start="0.0"/>
-    <Float64 name="p_ref_z" valueReference="120" description="external reference position z (reference = 0)" causality="input" variability="continuous" declaredType="m" start="0.0"/>
-    <Float64 name="v_ref_x" valueReference="121" description="external reference velocity x (reference = 0)" causality="input" variability="continuous" declaredType="m/s" start="0.0"/>
-    <Float64 name="v_ref_y" valueReference="122" description="external reference velocity y (reference = 0)" causality="input" variability="continuous" declaredType="m/s" start="0.0"/>
-    <Float64 name="v_ref_z" valueReference="123" description="external reference velocity z (reference = 0)" causality="input" variability="continuous" declaredType="m/s" start="0.0"/>
-    <Float64 name="a_ref_x" valueReference="124" description="external reference acceleration x (reference = 0)" causality="input" variability="continuous" declaredType="m/s2" start="0.0"/>
-    <Float64 name="a_ref_y" valueReference="125" description="external reference acceleration y (reference = 0)" causality="input" variability="continuous" declaredType="m/s2" start="0.0"/>
-    <Float64 name="a_ref_z" valueReference="126" description="external reference acceleration z (reference = 0)" causality="input" variability="continuous" declaredType="m/s2" start="0.0"/>
+    <Float64 name="p_x" valueReference="100" description="measured position x, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m" start="0.0"/>
+    <Float64 name="p_y" valueReference="101" description="measured position y, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m" start="0.0"/>
+    <Float64 name="p_z" valueReference="102" description="measured position z (up), earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m" start="0.0"/>
+    <Float64 name="v_x" valueReference="103" description="measured velocity x, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m/s" start="0.0"/>
+    <Float64 name="v_y" valueReference="104" description="measured velocity y, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m/s" start="0.0"/>
+    <Float64 name="v_z" valueReference="105" description="measured velocity z, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m/s" start="0.0"/>
+    <Float64 name="R_11" valueReference="106" description="measured rotation body to earth, row 1 column 1" causality="input" variability="continuous" intermediateUpdate="true" start="1.0"/>
+    <Float64 name="R_12" valueReference="107" description="measured rotation body to earth, row 1 column 2" causality="input" variability="continuous" intermediateUpdate="true" start="0.0"/>
+    <Float64 name="R_13" valueReference="108" description="measured rotation body to earth, row 1 column 3" causality="input" variability="continuous" intermediateUpdate="true" start="0.0"/>
+    <Float64 name="R_21" valueReference="109" description="measured rotation body to earth, row 2 column 1" causality="input" variability="continuous" intermediateUpdate="true" start="0.0"/>
+    <Float64 name="R_22" valueReference="110" description="measured rotation body to earth, row 2 column 2" causality="input" variability="continuous" intermediateUpdate="true" start="1.0"/>
+    <Float64 name="R_23" valueReference="111" description="measured rotation body to earth, row 2 column 3" causality="input" variability="continuous" intermediateUpdate="true" start="0.0"/>
+    <Float64 name="R_31" valueReference="112" description="measured rotation body to earth, row 3 column 1" causality="input" variability="continuous" intermediateUpdate="true" start="0.0"/>
+    <Float64 name="R_32" valueReference="113" description="measured rotation body to earth, row 3 column 2" causality="input" variability="continuous" intermediateUpdate="true" start="0.0"/>
+    <Float64 name="R_33" valueReference="114" description="measured rotation body to earth, row 3 column 3" causality="input" variability="continuous" intermediateUpdate="true" start="1.0"/>
+    <Float64 name="omega_x" valueReference="115" description="measured body angular velocity x" causality="input" variability="continuous" intermediateUpdate="true" declaredType="rad/s" start="0.0"/>
+    <Float64 name="omega_y" valueReference="116" description="measured body angular velocity y" causality="input" variability="continuous" intermediateUpdate="true" declaredType="rad/s" start="0.0"/>
+    <Float64 name="omega_z" valueReference="117" description="measured body angular velocity z" causality="input" variability="continuous" intermediateUpdate="true" declaredType="rad/s" start="0.0"/>
+    <Float64 name="p_ref_x" valueReference="118" description="external reference position x (reference = 0)" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m" start="0.0"/>
+    <Float64 name="p_ref_y" valueReference="119" description="external reference position y (reference = 0)" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m" start="0.0"/>
+    <Float64 name="p_ref_z" valueReference="120" description="external reference position z (reference = 0)" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m" start="0.0"/>
+    <Float64 name="v_ref_x" valueReference="121" description="external reference velocity x (reference = 0)" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m/s" start="0.0"/>
+    <Float64 name="v_ref_y" valueReference="122" description="external reference velocity y (reference = 0)" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m/s" start="0.0"/>
+    <Float64 name="v_ref_z" valueReference="123" description="external reference velocity z (reference = 0)" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m/s" start="0.0"/>
+    <Float64 name="a_ref_x" valueReference="124" description="external reference acceleration x (reference = 0)" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m/s2" start="0.0"/>
+    <Float64 name="a_ref_y" valueReference="125" description="external reference acceleration y (reference = 0)" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m/s2" start="0.0"/>
+    <Float64 name="a_ref_z" valueReference="126" description="external reference acceleration z (reference = 0)" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m/s2" start="0.0"/>
     <Float64 name="T_m" valueReference="200" description="main-rotor thrust command T_m = m ||U|| (20)" causality="output" variability="continuous" initial="calculated" declaredType="N"/>
     <Float64 name="T_t" valueReference="201" description="tail-rotor thrust command from the allocation (38)" causality="output" variability="continuous" initial="calculated" declaredType="N"/>
     <Float64 name="a_s" valueReference="202" description="longitudinal flapping command from the allocation (38)" causality="output" variability="continuous" initial="calculated" declaredType="rad"/>

@@ -5,16 +5,16 @@ doubles that log every call."""
 from __future__ import annotations
 
 import json
-import warnings
 
 import numpy as np
 import pytest
 
 from heli_cosim.cli.cosim import main
 from heli_cosim.connections import Side, load_side
-from heli_cosim.cosim import cosim_instances, input_derivative_order
+from heli_cosim.cosim import cosim_instances, input_derivative_order, intermediate_inputs
 from heli_cosim.errors import RunnerError
 from heli_cosim.instances import prepare
+from heli_cosim.intermediate import IntermediateInputs
 
 from fakes import (
     DerivativePlant,
@@ -70,14 +70,100 @@ def test_the_default_order_is_the_highest_both_declare(tmp_path, plant_cs, contr
         assert f"{setup.controller.path} " in message and f"{setup.plant.path} " in message
 
 
-def test_an_fmi3_controller_gets_no_input_derivatives_and_is_told_so(tmp_path):
-    setup = prepare(*sides_with(tmp_path, PLANT_ORDER_1, controller_version="3.0"))
+def test_an_fmi3_controller_takes_them_only_with_intermediate_update(tmp_path):
+    setup = prepare(*sides_with(tmp_path, PLANT_ORDER_1, controller_version="3.0", plant_version="3.0"))
     assert setup.plant.max_output_derivative_order == 1
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        assert input_derivative_order(setup) == 0  # the default: silently none
-    with pytest.warns(UserWarning, match="FMI 3.0, which has no input derivatives"):
-        assert input_derivative_order(setup, 1) == 0
+    assert not setup.controller.provides_intermediate_update
+    assert input_derivative_order(setup) == 0
+    with pytest.raises(RunnerError, match='providesIntermediateUpdate="false": at most 0'):
+        input_derivative_order(setup, 1)
+    setup = prepare(
+        *sides_with(
+            tmp_path, PLANT_ORDER_1, 'providesIntermediateUpdate="true"', controller_version="3.0", plant_version="3.0"
+        )
+    )
+    assert setup.controller.provides_intermediate_update
+    assert input_derivative_order(setup) == 1
+    assert intermediate_inputs(setup, 1) is not None
+    assert intermediate_inputs(setup, 0) is None
+
+
+class _Bound:
+    """A plant whose output derivatives are `rates`, a controller that keeps what is set."""
+
+    def __init__(self, rates: np.ndarray):
+        self.rates, self.set_values = rates, []
+
+    def bind_output_derivatives(self, vrs, orders, buf):
+        assert len(vrs) == len(orders) == len(buf) == self.rates.size
+
+        def get():
+            buf[:] = self.rates.ravel()
+
+        return get
+
+    def bind_reals(self, vrs, buf):
+        return (lambda: None), (lambda: self.set_values.append(buf.copy()))
+
+
+def _so3(w):
+    from scipy.spatial.transform import Rotation
+
+    return Rotation.from_rotvec(w).as_matrix()
+
+
+@pytest.mark.parametrize("order", [1, 2])
+def test_the_intermediate_inputs_are_the_extrapolation_of_the_plants_outputs(tmp_path, order):
+    setup = prepare(*sides_with(tmp_path, PLANT_ORDER_1, controller_version="3.0", plant_version="3.0"))
+    inputs = IntermediateInputs(setup.connections)
+    names = [b.name for _, b in setup.connections.to_controller]
+    n = len(names)
+    assert inputs.required == [b.valueReference for _, b in setup.connections.to_controller]
+    rng = np.random.default_rng(4)
+    r0 = _so3(np.array([0.3, -0.2, 0.5]))
+    omega, omega_dot = np.array([0.4, -1.1, 0.7]), np.array([2.0, 0.5, -1.0])
+    base = rng.normal(size=n)
+    rates = rng.normal(size=(order, n))
+    attitude = [names.index(f"R_{i}{j}") for i in (1, 2, 3) for j in (1, 2, 3)]
+    base[attitude] = r0.ravel()
+    hat = np.array([[0, -omega[2], omega[1]], [omega[2], 0, -omega[0]], [-omega[1], omega[0], 0]])
+    hat_dot = np.array([[0, -omega_dot[2], omega_dot[1]], [omega_dot[2], 0, -omega_dot[0]], [-omega_dot[1], omega_dot[0], 0]])
+    rates[0][attitude] = (r0 @ hat).ravel()  # R' = R w^x
+    if order > 1:
+        rates[1][attitude] = (r0 @ (hat @ hat + hat_dot)).ravel()  # R'' = R ((w^x)^2 + w'^x)
+    fmus = _Bound(rates)
+    inputs.bind(order, base, fmus, fmus)  # type: ignore[arg-type]
+    inputs.start_step(2.0)
+    inputs.callback(None, 2.0 + 0.004, False, False, False, False, None, None)
+    assert fmus.set_values == []  # nothing asked, nothing set
+    for s in (0.0025, 0.005, 0.01):
+        inputs.callback(None, 2.0 + s, True, False, False, False, None, None)
+        u = fmus.set_values[-1]
+        expected = base + rates[0] * s + (rates[1] * s * s / 2 if order > 1 else 0)
+        others = [i for i in range(n) if i not in attitude]
+        np.testing.assert_allclose(u[others], expected[others], rtol=0, atol=1e-14)
+        w = omega * s + (omega_dot * s * s / 2 if order > 1 else 0)
+        np.testing.assert_allclose(u[attitude].reshape(3, 3), r0 @ _so3(w), rtol=0, atol=1e-14)
+    inputs.check()  # nothing went wrong
+
+
+def test_an_error_inside_the_callback_reaches_the_master_after_the_step(tmp_path):
+    setup = prepare(*sides_with(tmp_path, PLANT_ORDER_1, controller_version="3.0", plant_version="3.0"))
+    inputs = IntermediateInputs(setup.connections)
+    fmus = _Bound(np.zeros((1, len(inputs.required))))
+
+    def refused():
+        raise RuntimeError("fmi3SetFloat64 failed")
+
+    fmus.bind_reals = lambda vrs, buf: ((lambda: None), refused)  # type: ignore[method-assign]
+    inputs.bind(1, np.zeros(len(inputs.required)), fmus, fmus)  # type: ignore[arg-type]
+    inputs.start_step(0.0)
+    inputs.callback(None, 0.001, True, False, False, False, None, None)  # ctypes would swallow it
+    with pytest.raises(RunnerError, match="intermediate-update callback failed: fmi3SetFloat64 failed"):
+        inputs.check()
+    inputs.check()  # told once
+    with pytest.raises(RunnerError, match="order >= 1"):
+        inputs.bind(0, np.zeros(len(inputs.required)), fmus, fmus)  # type: ignore[arg-type]
 
 
 def _fly(setup, order, stop=0.3, step=0.1):
@@ -161,7 +247,7 @@ def test_cli_summary_records_the_order(tmp_path, monkeypatch):
     doubles = {"controller": InterpolatingController, "plant": DerivativePlant}
 
     class DoubleInstance:
-        def __init__(self, side, interface, logging_on=False, echo_log=True):
+        def __init__(self, side, interface, logging_on=False, echo_log=True, intermediate=None):
             self.instance = as_instance(doubles[side.role](side.role, side, log))
             self.log = fmu_log.FmuLog(echo=False)
 

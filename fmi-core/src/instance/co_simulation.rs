@@ -1,5 +1,6 @@
 //! Co-Simulation: the communication step.
 
+use crate::intermediate;
 use crate::model::Model;
 use crate::status::{Status, OK};
 
@@ -24,7 +25,15 @@ impl<M: Model> Instance<M> {
                 ));
             }
         }
-        match self.model.do_step(t, h) {
+        // The address the master knows this instance by (its handle).
+        let handle: *const () = (self as *const Self).cast();
+        let stepped = match &mut self.intermediate {
+            Some(link) if M::INTERMEDIATE_INPUTS => {
+                intermediate::step(handle, link, &self.log, &mut self.model, t, h)
+            }
+            _ => self.model.do_step(t, h),
+        };
+        match stepped {
             Ok(()) => {
                 self.time = t + h;
                 self.warned(f, OK)

@@ -8,6 +8,7 @@ mod values;
 
 use std::fmt;
 
+use crate::intermediate::IntermediateLink;
 use crate::logging::{Category, Logger};
 use crate::machine::{Allowed, FmuType, State};
 use crate::model::{Model, ModelError};
@@ -84,6 +85,9 @@ pub struct Instance<M: Model> {
     /// variable (time), if it declares one (FMI 3.0 must): reads of it
     /// return the time.
     independent: Option<ValueReference>,
+    /// The master's intermediate-update callback and the inputs it sets
+    /// there (FMI 3.0 Co-Simulation, a model with intermediate inputs).
+    pub(crate) intermediate: Option<IntermediateLink>,
 }
 
 impl<M: Model> Instance<M> {
@@ -103,7 +107,15 @@ impl<M: Model> Instance<M> {
             checked_get_real: CheckedRefs::EMPTY,
             checked_set_real: CheckedRefs::EMPTY,
             independent: None,
+            intermediate: None,
         }
+    }
+
+    /// Step with the master's inputs inside each step over `link` (a
+    /// Co-Simulation instance; an empty list of required variables asks for
+    /// nothing: held inputs).
+    pub fn link_intermediate(&mut self, link: IntermediateLink) {
+        self.intermediate = Some(link).filter(|link| !link.is_empty());
     }
 
     /// Declare the independent variable (time) under `vr`.

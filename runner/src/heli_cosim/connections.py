@@ -75,6 +75,15 @@ class Side:
         return bool(getattr(getattr(self.md, "coSimulation", None), "canInterpolateInputs", False))
 
 
+    @property
+    def provides_intermediate_update(self) -> bool:
+        """FMI 3.0 Co-Simulation's ``providesIntermediateUpdate``: the FMU takes
+        its inputs inside a step (the FMI 3.0 form of input derivatives)."""
+        if self.fmi_version is not FmiVersion.FMI3:
+            return False
+        return bool(getattr(getattr(self.md, "coSimulation", None), "providesIntermediateUpdate", False))
+
+
 def load_side(path: str, role: str, validate: bool = True) -> Side:
     """Read the modelDescription of an FMU (or .xml / extracted dir)."""
     import os

@@ -4,14 +4,16 @@ Per communication point t_k = start + k*step:
 plant outputs(t_k) -> controller inputs -> controller outputs(t_k) -> plant inputs,
 with input derivatives (order k >= 1) the plant's output derivatives of orders
 1..k at t_k, read after its inputs are set (v-dot depends on them) -> the
-controller's input derivatives (FMI 2.0: in force for its next step only),
-then doStep(controller), doStep(plant) from t_k to t_{k+1}.
+controller's input derivatives (FMI 2.0: in force for its next step only) or,
+FMI 3.0, the controller's inputs set extrapolated from them whenever it calls
+back inside its step (Intermediate Update Mode, `intermediate`), then
+doStep(controller), doStep(plant) from t_k to t_{k+1}.
 """
 
 from __future__ import annotations
 
 import warnings
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from typing import Any
 
@@ -21,6 +23,7 @@ from .connections import Side
 from .errors import RunnerError
 from .fmi import FmiVersion, FmuInstance, Interface
 from .instances import Coupling, Recorder, Setup, default_experiment, derivative_transfer, instance_pair, prepare
+from .intermediate import IntermediateInputs
 from .parameters import apply_assignments
 from .progress import Progress
 
@@ -82,34 +85,37 @@ MAX_INPUT_DERIVATIVES = 2
 
 
 def input_derivative_order(setup: Setup, requested: int | None = None, option: str = "--input-derivatives") -> int:
-    """The order of input derivatives a Co-Simulation run hands over: `requested`,
-    or with None the highest both FMUs declare (the plant's maxOutputDerivativeOrder,
-    at most 2 when the controller declares canInterpolateInputs, else 0). A
-    request beyond what they declare is an error naming `option`; an FMI 3.0
-    controller (FMI 3.0 has no input derivatives) gets none, with a warning
-    when some were requested."""
+    """The order of the inputs' extrapolation a Co-Simulation run hands over:
+    `requested`, or with None the highest both FMUs declare (the plant's
+    maxOutputDerivativeOrder, at most 2, when the controller takes inputs
+    inside its steps: FMI 2.0 canInterpolateInputs, FMI 3.0
+    providesIntermediateUpdate; else 0). A request beyond what they declare
+    is an error naming `option`."""
     ctrl, plant = setup.controller, setup.plant
     if requested is not None and not 0 <= requested <= MAX_INPUT_DERIVATIVES:
         raise RunnerError(f"{option} {requested}: the order must be 0 to {MAX_INPUT_DERIVATIVES}")
-    if ctrl.fmi_version is FmiVersion.FMI3:
-        if requested:
-            warnings.warn(
-                f"{option} {requested}: the controller FMU {ctrl.path} is FMI 3.0, which has no input "
-                "derivatives: none handed over (0)",
-                stacklevel=2,
-            )
-        return 0
-    controller_takes = MAX_INPUT_DERIVATIVES if ctrl.can_interpolate_inputs else 0
-    highest = min(plant.max_output_derivative_order, controller_takes)
+    fmi3 = ctrl.fmi_version is FmiVersion.FMI3
+    takes = ctrl.provides_intermediate_update if fmi3 else ctrl.can_interpolate_inputs
+    highest = min(plant.max_output_derivative_order, MAX_INPUT_DERIVATIVES if takes else 0)
     if requested is None:
         return highest
     if requested > highest:
+        flag = "providesIntermediateUpdate" if fmi3 else "canInterpolateInputs"
         raise RunnerError(
             f"{option} {requested}: the plant FMU {plant.path} declares maxOutputDerivativeOrder="
-            f'"{plant.max_output_derivative_order}" and the controller FMU {ctrl.path} canInterpolateInputs='
-            f'"{str(ctrl.can_interpolate_inputs).lower()}": at most {highest}'
+            f'"{plant.max_output_derivative_order}" and the controller FMU {ctrl.path} {flag}='
+            f'"{str(takes).lower()}": at most {highest}'
         )
     return requested
+
+
+def intermediate_inputs(setup: Setup, order: int) -> IntermediateInputs | None:
+    """What an FMI 3.0 controller must be instantiated with to get its inputs
+    extrapolated to `order` inside its steps; None for FMI 2.0 (input
+    derivatives) and order 0."""
+    if order < 1 or setup.controller.fmi_version is not FmiVersion.FMI3:
+        return None
+    return IntermediateInputs(setup.connections)
 
 
 def initialize(
@@ -155,11 +161,25 @@ class CsLoop:
         output_interval: float | None = None,
         progress: Progress | None = None,
         input_derivatives: int | None = None,
+        intermediate: IntermediateInputs | None = None,
     ):
         self.grid = TimeGrid.make(start, stop, step, output_interval)
-        self.input_derivatives = input_derivative_order(setup, input_derivatives)
+        self.input_derivatives = order = input_derivative_order(setup, input_derivatives)
         self.coupling = initialize(ctrl, plant, setup, start, self.grid.stop)
-        self.hand_over = derivative_transfer(ctrl, plant, setup.connections, self.input_derivatives)
+        self.intermediate = intermediate
+        self.hand_over: Callable[[float], None] | None = None
+        if order and setup.controller.fmi_version is FmiVersion.FMI3:
+            if intermediate is None:
+                raise RunnerError(
+                    f"input extrapolation of order {order}: the FMI 3.0 controller must be instantiated with "
+                    "an intermediate-update callback (cosim.intermediate_inputs)"
+                )
+            intermediate.bind(order, self.coupling.ctrl_in.buf, ctrl, plant)
+            self.hand_over = intermediate.start_step
+        else:
+            transfer = derivative_transfer(ctrl, plant, setup.connections, order)
+            if transfer is not None:
+                self.hand_over = lambda _t: transfer()
         self.rec = Recorder(setup.names, self.grid.n_records)
         self.ctrl, self.plant, self.progress = ctrl, plant, progress
         self.k = 0  # the next step
@@ -173,6 +193,7 @@ class CsLoop:
         """Up to `steps` steps: exchange (every output on recorded steps), record, doStep both."""
         ctrl, plant, rec, progress = self.ctrl, self.plant, self.rec, self.progress
         exchange, propagate, hand_over = self.coupling.exchange, self.coupling.propagate, self.hand_over
+        intermediate = self.intermediate
         every = self.grid.every
         t0, h, n = self.grid.start, self.grid.step, self.grid.n_steps
         tick = max(1, n // 200)
@@ -186,9 +207,11 @@ class CsLoop:
                 else:
                     propagate()
                 if hand_over is not None:
-                    hand_over()
+                    hand_over(t)
                 dt = (t0 + (k + 1) * h) - t
                 ctrl.do_step(t, dt)
+                if intermediate is not None:
+                    intermediate.check()
                 plant.do_step(t, dt)
                 if progress is not None and k % tick == 0:
                     progress.update(t)
@@ -216,11 +239,14 @@ def cosim_instances(
     output_interval: float | None = None,
     progress: Progress | None = None,
     input_derivatives: int | None = None,
+    intermediate: IntermediateInputs | None = None,
 ) -> tuple[list[str], np.ndarray]:
     """Run the CS loop on two instantiated slaves (of either FMI version);
-    `input_derivatives` as `CsLoop` takes it."""
+    `input_derivatives` and `intermediate` as `CsLoop` takes them."""
     try:
-        loop = CsLoop(ctrl, plant, setup, start, stop, step, output_interval, progress, input_derivatives)
+        loop = CsLoop(
+            ctrl, plant, setup, start, stop, step, output_interval, progress, input_derivatives, intermediate
+        )
     except RunnerError:
         raise
     except Exception as e:
@@ -262,10 +288,12 @@ def run_cosim(
     if setup is None:
         setup = prepare(controller, plant, params)
     start, stop, step = experiment_times(setup, start_time, stop_time, step)
-    with instance_pair(setup, Interface.CO_SIMULATION, logging_on) as (ctrl, plant_fmu):
+    order = input_derivative_order(setup, input_derivatives)
+    intermediate = intermediate_inputs(setup, order)
+    with instance_pair(setup, Interface.CO_SIMULATION, logging_on, intermediate) as (ctrl, plant_fmu):
         with Progress(start, stop, enabled=progress) as bar:
             return cosim_instances(
-                ctrl, plant_fmu, setup, start, stop, step, output_interval, bar, input_derivatives
+                ctrl, plant_fmu, setup, start, stop, step, output_interval, bar, order, intermediate
             )
 
 

@@ -19,6 +19,7 @@ from .fmi import FMU, BoundCall, DiscreteStates, FmiVersion, FmuInstance, Interf
 
 if TYPE_CHECKING:
     from .fmu_log import FmuLog
+    from .intermediate import IntermediateInputs
 
 
 class FmpyInstance:
@@ -230,7 +231,14 @@ class Fmi3Instance(FmpyInstance):
 
     @classmethod
     def instantiate(
-        cls, md: Any, unzip_dir: str, interface: Interface, role: str, logging_on: bool, log: FmuLog | None = None
+        cls,
+        md: Any,
+        unzip_dir: str,
+        interface: Interface,
+        role: str,
+        logging_on: bool,
+        log: FmuLog | None = None,
+        intermediate: IntermediateInputs | None = None,
     ) -> Fmi3Instance:
         from fmpy.fmi3 import FMU3Model, FMU3Slave
 
@@ -243,9 +251,15 @@ class Fmi3Instance(FmpyInstance):
         )
         log_message = None if log is None else log.fmi3_log_message()
         if cs:
+            more: dict[str, Any] = {}
+            if intermediate is not None:
+                more = dict(
+                    intermediateUpdate=intermediate.callback, requiredIntermediateVariables=intermediate.required
+                )
             fmu.instantiate(
-                loggingOn=logging_on, eventModeUsed=False, earlyReturnAllowed=False, logMessage=log_message
+                loggingOn=logging_on, eventModeUsed=False, earlyReturnAllowed=False, logMessage=log_message, **more
             )
+
         else:
             fmu.instantiate(loggingOn=logging_on, logMessage=log_message)
         return cls(fmu, role)
@@ -291,9 +305,14 @@ def instantiate(
     role: str,
     logging_on: bool,
     log: FmuLog | None = None,
+    intermediate: IntermediateInputs | None = None,
 ) -> FmuInstance:
     """An instance of the extracted FMU in `unzip_dir` for `interface`, of the
-    class for its version; its messages go to `log` (fmpy's printing logger without one)."""
+    class for its version; its messages go to `log` (fmpy's printing logger
+    without one); `intermediate`: the inputs an FMI 3.0 Co-Simulation instance
+    gets inside its steps (Intermediate Update Mode)."""
     if version is FmiVersion.FMI2:
+        if intermediate is not None:
+            raise RunnerError(f"{role}: FMI 2.0 has no Intermediate Update Mode (it takes input derivatives)")
         return Fmi2Instance.instantiate(md, unzip_dir, interface, role, logging_on, log)
-    return Fmi3Instance.instantiate(md, unzip_dir, interface, role, logging_on, log)
+    return Fmi3Instance.instantiate(md, unzip_dir, interface, role, logging_on, log, intermediate)

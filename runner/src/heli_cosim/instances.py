@@ -17,6 +17,7 @@ from .errors import RunnerError
 from .fmi import FmuInstance, Interface
 from .fmpy_instance import instantiate
 from .fmu_log import FmuLog
+from .intermediate import IntermediateInputs
 from .parameters import Assignment, parse_set, resolve_parameters
 
 
@@ -177,7 +178,14 @@ class Instance:
     """An extracted and instantiated FMU of either FMI version; close() frees and cleans up.
     `log` holds the FMU's messages (printed too unless `echo_log` is off)."""
 
-    def __init__(self, side: Side, interface: Interface, logging_on: bool = False, echo_log: bool = True):
+    def __init__(
+        self,
+        side: Side,
+        interface: Interface,
+        logging_on: bool = False,
+        echo_log: bool = True,
+        intermediate: IntermediateInputs | None = None,
+    ):
         from fmpy import extract
 
         if side.path is None:
@@ -190,7 +198,7 @@ class Instance:
         self.dir = extract(side.path)
         try:
             self.instance = instantiate(
-                side.fmi_version, side.md, self.dir, interface, side.role, logging_on, self.log
+                side.fmi_version, side.md, self.dir, interface, side.role, logging_on, self.log, intermediate
             )
         except Exception as e:
             self.log.close()
@@ -219,11 +227,12 @@ class Instance:
 
 @contextmanager
 def instance_pair(
-    setup: Setup, interface: Interface, logging_on: bool = False
+    setup: Setup, interface: Interface, logging_on: bool = False, intermediate: IntermediateInputs | None = None
 ) -> Iterator[tuple[FmuInstance, FmuInstance]]:
     """The controller and plant instances of `setup` for `interface`, both
-    terminated and freed on exit, also when the second fails to load."""
-    ci = Instance(setup.controller, interface, logging_on)
+    terminated and freed on exit, also when the second fails to load; the
+    controller with `intermediate` (FMI 3.0 Intermediate Update Mode)."""
+    ci = Instance(setup.controller, interface, logging_on, intermediate=intermediate)
     pi = None
     try:
         pi = Instance(setup.plant, interface, logging_on)

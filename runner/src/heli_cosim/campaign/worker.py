@@ -21,11 +21,12 @@ from typing import Any
 import numpy as np
 
 from ..connections import Side, load_side
-from ..cosim import cosim_instances
+from ..cosim import cosim_instances, intermediate_inputs
 from ..errors import RunnerError
 from ..files import sha256_of
 from ..fmi import FmuInstance, Interface
 from ..instances import Instance, Setup, prepare
+from ..intermediate import IntermediateInputs
 from ..modelexchange import me_instances
 from ..summary import flat_metrics, kappa_f, summarize
 from .spec import Experiment, Run, Traces
@@ -162,8 +163,12 @@ def worker_name() -> str:
 class Pair:
     """The two instances a chunk flies, re-instantiated after a failed run."""
 
-    def __init__(self, controller: Side, plant: Side, interface: Interface):
+    def __init__(
+        self, controller: Side, plant: Side, interface: Interface, intermediate: IntermediateInputs | None = None
+    ):
         self.sides, self.interface = (controller, plant), interface
+        #: the FMI 3.0 controller's inputs inside its steps, for every run
+        self.intermediate = intermediate
         self.instances: tuple[Instance, Instance] | None = None
         self.used = False
 
@@ -177,7 +182,7 @@ class Pair:
             except Exception:  # an FMU that cannot be reset is replaced
                 self.discard()
         if self.instances is None:
-            c = Instance(self.sides[0], self.interface, echo_log=False)
+            c = Instance(self.sides[0], self.interface, echo_log=False, intermediate=self.intermediate)
             try:
                 p = Instance(self.sides[1], self.interface, echo_log=False)
             except BaseException:
@@ -194,11 +199,25 @@ class Pair:
         self.instances = None
 
 
-def fly(ctrl: FmuInstance, plant: FmuInstance, setup: Setup, e: Experiment) -> tuple[list[str], np.ndarray]:
+def fly(
+    ctrl: FmuInstance,
+    plant: FmuInstance,
+    setup: Setup,
+    e: Experiment,
+    intermediate: IntermediateInputs | None = None,
+) -> tuple[list[str], np.ndarray]:
     """One run in the runner's loop of the experiment's interface."""
     if e.interface is Interface.CO_SIMULATION:
         return cosim_instances(
-            ctrl, plant, setup, e.start, e.stop, e.step, e.output_interval, input_derivatives=e.input_derivatives
+            ctrl,
+            plant,
+            setup,
+            e.start,
+            e.stop,
+            e.step,
+            e.output_interval,
+            input_derivatives=e.input_derivatives,
+            intermediate=intermediate,
         )
     return me_instances(
         ctrl, plant, setup, e.start, e.stop, e.output_interval, e.rtol, e.atol, e.method, e.max_step
@@ -220,7 +239,9 @@ def over_limits(metrics: dict[str, Any], limits: dict[str, float]) -> str | None
 def run_chunk(chunk: Chunk, blobs: dict[str, bytes]) -> ChunkResult:
     """Fly the chunk's runs in order; one row per run whatever happens to it."""
     controller, plant = (side_of(f, blobs[f.sha256]) for f in chunk.fmus)
-    pair = Pair(controller, plant, chunk.experiment.interface)
+    e = chunk.experiment
+    order = e.input_derivatives if e.interface is Interface.CO_SIMULATION else 0
+    pair = Pair(controller, plant, e.interface, intermediate_inputs(prepare(controller, plant), order))
     result = ChunkResult([])
     worker = worker_name()
     loaded = {f"{s.role}_sha256": LOADED[str(s.path)] for s in (controller, plant)}
@@ -248,7 +269,7 @@ def fly_one(
     try:
         pair_flown = ci, pi = pair.fresh()  # an FMU that cannot be instantiated breaks each run
         setup = prepare(controller, plant, run.specs())
-        names, data = fly(ci.instance, pi.instance, setup, chunk.experiment)
+        names, data = fly(ci.instance, pi.instance, setup, chunk.experiment, pair.intermediate)
     except RunnerError as e:
         status = BROKEN
         said = [f"{i.instance.role}: {i.log.last_problem()}" for i in pair_flown if i.log.last_problem()]
