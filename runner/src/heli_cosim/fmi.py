@@ -107,7 +107,7 @@ class FmuInstance(Protocol):
     @property
     def version(self) -> FmiVersion: ...
 
-    def setup_experiment(self, tolerance: float | None, start: float, stop: float) -> None:
+    def setup_experiment(self, tolerance: float | None, start: float, stop: float | None) -> None:
         """The experiment before initialization (FMI 3.0 takes it in enter_initialization_mode)."""
 
     def enter_initialization_mode(self) -> None: ...
@@ -136,6 +136,12 @@ class FmuInstance(Protocol):
     def get_continuous_states(self, px: Any, nx: int) -> None: ...
 
     def get_derivatives(self, pdx: Any, nx: int) -> None: ...
+
+    def get_directional_derivative(
+        self, unknowns: Sequence[int], knowns: Sequence[int], seed: Sequence[float]
+    ) -> list[float]:
+        """d(unknowns) along `seed` over `knowns`, one value per unknown
+        (fmi2GetDirectionalDerivative / fmi3GetDirectionalDerivative)."""
 
     def enter_event_mode(self) -> None: ...
 

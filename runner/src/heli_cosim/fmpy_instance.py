@@ -120,6 +120,12 @@ class FmpyInstance:
     def get_continuous_states(self, px: Any, nx: int) -> None:
         self.fmu.getContinuousStates(px, nx)
 
+    def get_directional_derivative(
+        self, unknowns: Sequence[int], knowns: Sequence[int], seed: Sequence[float]
+    ) -> list[float]:
+        # fmpy's FMU2Model and FMU3Model take the same arguments
+        return list(self.fmu.getDirectionalDerivative(list(unknowns), list(knowns), list(seed)))
+
     def enter_event_mode(self) -> None:
         self.fmu.enterEventMode()
 
@@ -180,7 +186,7 @@ class Fmi2Instance(FmpyInstance):
         fmu.instantiate(loggingOn=logging_on, callbacks=None if log is None else log.fmi2_callbacks())
         return cls(fmu, role)
 
-    def setup_experiment(self, tolerance: float | None, start: float, stop: float) -> None:
+    def setup_experiment(self, tolerance: float | None, start: float, stop: float | None) -> None:
         self.fmu.setupExperiment(tolerance=tolerance, startTime=start, stopTime=stop)
 
     def enter_initialization_mode(self) -> None:
@@ -253,7 +259,7 @@ class Fmi3Instance(FmpyInstance):
     def _c_args(self, cvr: Any, n: int, *arrays: Any) -> tuple[Any, ...]:
         return (self.fmu.component, cvr, n, *arrays, n)  # nValues = nValueReferences: scalars only
 
-    def setup_experiment(self, tolerance: float | None, start: float, stop: float) -> None:
+    def setup_experiment(self, tolerance: float | None, start: float, stop: float | None) -> None:
         self._experiment = dict(tolerance=tolerance, startTime=start, stopTime=stop)
 
     def reset(self) -> None:

@@ -7,23 +7,20 @@ p, v, q, ω (the hi-fi plant's flapping and thrust states). The equations are
 der(v) = 0, der(ω) = 0 and the derivatives of those extra states, at
 v = the flight velocity and ω = 0; der(p) = v and der(q) = 0 then hold by
 themselves. Newton's method on the FMU's derivatives, with the Jacobian from
-the FMU's own fmi2GetDirectionalDerivative (φ and θ through the exact
-∂q/∂φ, ∂q/∂θ of the quaternion of the Euler angles)."""
+the FMU's own fmi2/fmi3GetDirectionalDerivative (φ and θ through the exact
+∂q/∂φ, ∂q/∂θ of the quaternion of the Euler angles), for FMI 2.0 and 3.0
+plants alike. The command is heli_cosim.cli.trim."""
 
 from __future__ import annotations
 
-import argparse
-import json
 import math
-import sys
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .errors import RunnerError
-from .model_exchange_fmu import ModelExchangeFMU
-from .parameters import parse_set
+from .operating_point import OperatingPoint
 
 #: The plant interface's rotor commands, the trim's input unknowns.
 COMMANDS = ("T_m", "T_t", "a_s", "b_s")
@@ -124,7 +121,7 @@ class Trim:
         return quaternion_of_euler(self.phi, self.theta, self.psi)
 
     def state_vector(
-        self, plant: ModelExchangeFMU, position: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0)
+        self, plant: OperatingPoint, position: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0)
     ) -> np.ndarray:
         """The plant's continuous states at this trim, at `position`."""
         values = dict(zip(POSITION, position))
@@ -146,19 +143,19 @@ class Trim:
         }
 
 
-def check_interface(plant: ModelExchangeFMU) -> list[str]:
+def check_interface(plant: OperatingPoint) -> list[str]:
     """The plant's states beyond p, v, q, ω; an error if it lacks the interface."""
     missing = [n for n in BODY_STATES if n not in plant.state_names]
     missing += [n for n in COMMANDS if n not in plant.input_names]
     if missing:
         raise RunnerError(
-            f"--plant: {plant.path} lacks the plant interface (states p, v, q, omega and inputs "
+            f"{plant.what} lacks the plant interface (states p, v, q, omega and inputs "
             f"T_m, T_t, a_s, b_s): no {', '.join(missing)}"
         )
     if not plant.provides_directional_derivative:
         raise RunnerError(
-            f"--plant: {plant.path} does not provide directional derivatives in Model Exchange: "
-            "heli-trim needs its exact Jacobian"
+            f"{plant.what} does not provide directional derivatives in Model Exchange: "
+            "the trim needs its exact Jacobian"
         )
     return [n for n in plant.state_names if n not in BODY_STATES]
 
@@ -166,7 +163,7 @@ def check_interface(plant: ModelExchangeFMU) -> list[str]:
 class TrimProblem:
     """The trim equations of one plant at one flight condition."""
 
-    def __init__(self, plant: ModelExchangeFMU, flight: Flight):
+    def __init__(self, plant: OperatingPoint, flight: Flight):
         self.plant = plant
         self.flight = flight
         self.extra = check_interface(plant)
@@ -255,9 +252,9 @@ def no_trim(problem: TrimProblem, z: np.ndarray, r: np.ndarray, why: str) -> Tri
     return TrimError(f"no trim for {problem.flight.describe()}: {why} (residual {np.max(np.abs(r)):.3g}{detail})")
 
 
-def trim_plant(path: str, flight: Flight, parameters: dict[str, float] | None = None) -> tuple[Trim, ModelExchangeFMU]:
+def trim_plant(path: str, flight: Flight, parameters: dict[str, float] | None = None) -> tuple[Trim, OperatingPoint]:
     """Trim the plant FMU at `path`; the instance is left at the trim (close it)."""
-    plant = ModelExchangeFMU(path, "plant", parameters)
+    plant = OperatingPoint(path, "plant", parameters)
     try:
         return solve(TrimProblem(plant, flight)), plant
     except BaseException:
@@ -279,87 +276,3 @@ def table(trim: Trim, plant_path: str) -> str:
         f"{trim.iterations} Newton iterations"
     )
     return "\n".join(lines)
-
-
-def add_flight_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--plant", default="dist/HeliPlant.fmu", help="plant FMU (default: %(default)s)")
-    p.add_argument(
-        "--velocity",
-        default=None,
-        help="earth-frame velocity VX,VY,VZ [m/s], z up (default: hover, or --forward/--climb)",
-    )
-    p.add_argument("--forward", type=float, default=None, help="ground speed along the heading [m/s]")
-    p.add_argument("--climb", type=float, default=None, help="climb rate [m/s] (z up)")
-    p.add_argument("--heading", type=float, default=0.0, help="heading psi [rad] (default: %(default)s)")
-    p.add_argument(
-        "--set",
-        dest="params",
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help="a plant parameter or input (e.g. flap_tau_scale=1.1, wind_x=3); repeatable",
-    )
-
-
-def flight_of(args: argparse.Namespace) -> Flight:
-    if not math.isfinite(args.heading):
-        raise RunnerError(f"--heading: {args.heading} is not finite")
-    if args.velocity is not None:
-        if args.forward is not None or args.climb is not None:
-            raise RunnerError("--velocity: give either --velocity or --forward/--climb, not both")
-        try:
-            parts = [float(x) for x in args.velocity.split(",")]
-        except ValueError:
-            raise RunnerError(f"--velocity: expected VX,VY,VZ in m/s, got '{args.velocity}'") from None
-        if len(parts) != 3 or not all(math.isfinite(x) for x in parts):
-            raise RunnerError(f"--velocity: expected three finite numbers VX,VY,VZ, got '{args.velocity}'")
-        return Flight((parts[0], parts[1], parts[2]), args.heading)
-    u = args.forward or 0.0
-    w = args.climb or 0.0
-    for name, value in (("--forward", u), ("--climb", w)):
-        if not math.isfinite(value):
-            raise RunnerError(f"{name}: {value} is not finite")
-    return Flight((u * math.cos(args.heading), u * math.sin(args.heading), w), args.heading)
-
-
-def parameters_of(args: argparse.Namespace) -> dict[str, float]:
-    out: dict[str, float] = {}
-    for spec in parse_set(args.params):
-        if spec.target not in (None, "plant"):
-            raise RunnerError(f"--set: {spec} is not for the plant")
-        try:
-            out[spec.name] = float(spec.raw)
-        except ValueError:
-            raise RunnerError(f"--set: {spec.name}={spec.raw} is not a number") from None
-    return out
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    p = argparse.ArgumentParser(
-        prog="heli-trim",
-        description="Trim a plant FMU (hover or steady straight flight) by Newton's method on its "
-        "Model Exchange derivatives with its exact Jacobian (fmi2GetDirectionalDerivative).",
-    )
-    add_flight_options(p)
-    p.add_argument("--out", default=None, metavar="FILE.json", help="write the trim as JSON")
-    args = p.parse_args(argv)
-    try:
-        flight = flight_of(args)
-        trim, plant = trim_plant(args.plant, flight, parameters_of(args))
-        plant.close()
-        print(table(trim, args.plant))
-        if args.out:
-            with open(args.out, "w") as f:
-                json.dump(trim.to_json(args.plant), f, indent=2)
-                f.write("\n")
-    except RunnerError as e:
-        print(f"heli-trim: {e}", file=sys.stderr)
-        return e.exit_code
-    except OSError as e:
-        print(f"heli-trim: --out: {e}", file=sys.stderr)
-        return 1
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

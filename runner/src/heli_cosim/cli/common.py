@@ -5,7 +5,8 @@ from __future__ import annotations
 
 import logging
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 
 from ..errors import RunnerError
 
@@ -49,3 +50,14 @@ def run(prog: str, body: Callable[[], int], interrupted: Callable[[], str] | Non
         more = interrupted() if interrupted is not None else ""
         print(f"{prog}: interrupted{'; ' + more if more else ''}", file=sys.stderr)
         return INTERRUPTED
+
+
+@contextmanager
+def option(flag: str) -> Iterator[None]:
+    """A RunnerError raised inside names `flag` first (`--plant: ...`): the
+    library names the FMU or file, the command the option that gave it."""
+    try:
+        yield
+    except RunnerError as e:
+        e.args = (f"{flag}: {e}", *e.args[1:])
+        raise
