@@ -10,7 +10,7 @@ import argparse
 import time
 from pathlib import Path
 
-from heli_cosim.model_exchange_fmu import ModelExchangeFMU
+from heli_cosim.operating_point import OperatingPoint
 from heli_cosim.trim import Flight, TrimProblem, solve
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -27,7 +27,7 @@ def main() -> None:
         load, newton = [], []
         for _ in range(args.runs):
             t0 = time.perf_counter()
-            plant = ModelExchangeFMU(str(ROOT / "dist" / fmu), "plant")
+            plant = OperatingPoint(str(ROOT / "dist" / fmu), "plant")
             t1 = time.perf_counter()
             trim = solve(TrimProblem(plant, flight))
             t2 = time.perf_counter()

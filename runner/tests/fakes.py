@@ -419,6 +419,13 @@ class MEPlant(FakeME):
     def derivatives(self):
         return [self.g * self["T_m"]]
 
+    def getDirectionalDerivative(self, unknowns, knowns, seed):
+        """d(der(x0)) = g dT_m, the one partial that is not zero."""
+        self._log("getDirectionalDerivative", tuple(unknowns), tuple(knowns), tuple(seed))
+        vr = {v.name: v.valueReference for v in self.side.md.modelVariables}
+        d = sum(self.g * s for k, s in zip(knowns, seed) if k == vr["T_m"])
+        return [d if u == vr["der(x0)"] else 0.0 for u in unknowns]
+
     def on_event(self):
         self.g = 0.5
         self.x[0] += 1.0
@@ -493,6 +500,7 @@ class Fmi3Facade:
         "enterEventMode",
         "enterContinuousTimeMode",
         "completedIntegratorStep",
+        "getDirectionalDerivative",
         "terminate",
         "reset",
     )

@@ -127,3 +127,17 @@ def test_a_value_the_fmu_refuses_is_the_same_parameter_error_as_in_co_simulation
         me_instances(ctrl, plant, setup, 0.0, 1.0, 0.5, 1e-6, 1e-8)
     # not re-wrapped as a plain RunnerError (exit 1 instead of 2), nor prefixed twice
     assert str(e.value) == "the plant FMU refused p0_x (Real): fmi2SetReal failed with status 3 (error)."
+
+
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+def test_directional_derivatives_reach_the_fmu_in_either_version(me_sides, me_sides3, version):
+    _, p = me_sides if version == "2.0" else me_sides3
+    log: list[tuple] = []
+    plant = MEPlant("plant", p, log)
+    instance = as_instance(plant)
+    vr = {v.name: v.valueReference for v in p.md.modelVariables}
+    unknowns, knowns = [vr["der(x0)"], vr["p_x"]], [vr["T_m"], vr["T_t"]]
+    assert instance.get_directional_derivative(unknowns, knowns, [2.0, 5.0]) == [2.0, 0.0]
+    plant.g = 0.5
+    assert instance.get_directional_derivative(unknowns, knowns[:1], [3.0]) == [1.5, 0.0]
+    assert log[0][1:] == ("getDirectionalDerivative", tuple(unknowns), tuple(knowns), (2.0, 5.0))

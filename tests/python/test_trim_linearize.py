@@ -22,16 +22,43 @@ import pytest
 from fmpy import simulate_fmu
 from scipy.io import loadmat
 
-from heli_cosim import linearize, trim
-from heli_cosim.model_exchange_fmu import ModelExchangeFMU
+from heli_cosim import trim
+from heli_cosim.cli.linearize import main as linearize_main
+from heli_cosim.cli.trim import main as trim_main
+from heli_cosim.linearize.closed_loop import closed_loop_at
+from heli_cosim.linearize.reduction import tangent_maps
+from heli_cosim.linearize.sweep import oscillatory_abscissa
+from heli_cosim.operating_point import OperatingPoint
 
 #: The simulated bisection of docs/hifi.md (× 0.120 s): last stable, first broken.
 BISECTION = (1.141, 1.156)
 
 
+@pytest.fixture(scope="module", params=["2.0", "3.0"], ids=["fmi2", "fmi3"])
+def fmus(request, fmi2_fmus, fmi3_fmus) -> dict[str, str]:
+    """The FMUs of one FMI version: each test here runs on dist/*.fmu and on dist/fmi3/*.fmu."""
+    return fmi2_fmus if request.param == "2.0" else fmi3_fmus
+
+
+# conftest's FMI 2.0 fixtures of these names, overridden by the version's archives
+@pytest.fixture(scope="module")
+def plant_fmu(fmus) -> str:
+    return fmus["HeliPlant"]
+
+
+@pytest.fixture(scope="module")
+def hifi_fmu(fmus) -> str:
+    return fmus["HeliPlantHiFi"]
+
+
+@pytest.fixture(scope="module")
+def controller_fmu(fmus) -> str:
+    return fmus["HeliController"]
+
+
 def test_hover_trim_of_heli_plant(plant_fmu, tmp_path):
     out = tmp_path / "hover.json"
-    assert trim.main(["--plant", plant_fmu, "--out", str(out)]) == 0
+    assert trim_main(["--plant", plant_fmu, "--out", str(out)]) == 0
     t = json.loads(out.read_text())
     assert t["residual"] <= 1e-10
     u, att = t["inputs"], t["attitude"]
@@ -81,7 +108,7 @@ def test_the_trim_flown_without_controller_stays_there(plant_fmu, hifi_fmu, whic
 
 
 def test_an_unreachable_speed_is_a_clear_error(hifi_fmu, capsys):
-    assert trim.main(["--plant", hifi_fmu, "--forward", "40", "--climb", "2"]) == 3
+    assert trim_main(["--plant", hifi_fmu, "--forward", "40", "--climb", "2"]) == 3
     err = capsys.readouterr().err
     assert "no trim" in err and "T_m_max" in err
 
@@ -98,19 +125,20 @@ def test_an_unreachable_speed_is_a_clear_error(hifi_fmu, capsys):
     ],
 )
 def test_bad_options_exit_non_zero_naming_the_option(plant_fmu, argv, message, capsys):
-    assert trim.main(["--plant", plant_fmu, *argv]) != 0
+    assert trim_main(["--plant", plant_fmu, *argv]) != 0
     assert message in capsys.readouterr().err
 
 
 def test_a_plant_without_directional_derivatives_is_refused(controller_fmu, capsys):
-    assert trim.main(["--plant", controller_fmu]) != 0
-    assert "--plant" in capsys.readouterr().err
+    assert trim_main(["--plant", controller_fmu]) != 0
+    err = capsys.readouterr().err
+    assert err.startswith("heli-trim: error: --plant: ") and controller_fmu in err
 
 
 def test_linearisation_is_minimal_and_written(hifi_fmu, tmp_path):
     npz, mat = tmp_path / "lin.npz", tmp_path / "lin.mat"
     argv = ["--plant", hifi_fmu, "--forward", "10", "--npz", str(npz), "--mat", str(mat)]
-    assert linearize.main(argv) == 0
+    assert linearize_main(argv) == 0
     z = np.load(npz)
     states = list(z["states"])
     assert states[6:9] == ["dtheta_x", "dtheta_y", "dtheta_z"] and len(states) == 16
@@ -128,7 +156,7 @@ def test_linearisation_is_minimal_and_written(hifi_fmu, tmp_path):
 
 def test_reduction_maps_are_inverse():
     q0 = trim.quaternion_of_euler(0.3, -0.2, 1.1)
-    e, p = linearize.tangent_maps(q0)
+    e, p = tangent_maps(q0)
     assert np.allclose(p @ e, np.eye(3), atol=1e-15)
     assert np.allclose(p @ q0, 0.0, atol=1e-15), "the norm direction is discarded"
 
@@ -136,16 +164,13 @@ def test_reduction_maps_are_inverse():
 @pytest.fixture(scope="module")
 def closed_loop_abscissa(hifi_fmu, controller_fmu):
     def abscissa(scale: float) -> float:
-        loop, xp, xc, residual = linearize.closed_loop_at(
+        loop, xp, xc, residual = closed_loop_at(
             controller_fmu, hifi_fmu, {"flap_tau_scale": scale}, [0.0, 0.0, 0.0]
         )
-        try:
+        with loop:
             assert residual <= 1e-10
             a, _, _, _ = loop.jacobian(xp, xc)
-        finally:
-            loop.plant.close()
-            loop.ctrl.close()
-        return linearize.oscillatory_abscissa(np.linalg.eigvals(a))
+        return oscillatory_abscissa(np.linalg.eigvals(a))
 
     return abscissa
 
@@ -164,6 +189,50 @@ def test_closed_loop_predicts_the_flapping_limit_within_five_percent(closed_loop
     assert math.isclose(crossing, 1.1949, abs_tol=5e-3)
 
 
+def test_directional_derivatives_are_declared_as_the_model_description_says(plant_fmu, controller_fmu):
+    # FMI 3.0 spells it providesDirectionalDerivatives, which fmpy does not read
+    with OperatingPoint(plant_fmu, "plant") as plant:
+        assert plant.provides_directional_derivative
+    with OperatingPoint(controller_fmu, "controller") as ctrl:
+        assert not ctrl.provides_directional_derivative
+        with pytest.raises(trim.RunnerError, match=f"controller FMU {controller_fmu} does not provide directional"):
+            ctrl.directional_derivative(ctrl.derivative_names, ctrl.state_names[:1], [1.0])
+
+
 def test_me_instance_reports_missing_variables(plant_fmu):
-    with ModelExchangeFMU(plant_fmu, "plant") as plant, pytest.raises(trim.RunnerError, match="no variable 'nope'"):
-        plant.vr("nope")
+    with OperatingPoint(plant_fmu, "plant") as plant, pytest.raises(trim.RunnerError, match="no variable 'nope'"):
+        plant.vrs(["nope"])
+
+
+def _trim_and_linearisation(fmus: dict[str, str], out) -> tuple[list[dict], dict[str, np.ndarray]]:
+    """heli-trim's JSON of HeliPlant in hover and of HeliPlantHiFi climbing at 1 m/s, 10 m/s
+    forward on heading 0.3 rad, and heli-linearize's arrays of HeliPlantHiFi at 10 m/s with
+    the closed loop at hover."""
+    trims = []
+    for name, flight in (("HeliPlant", []), ("HeliPlantHiFi", ["--forward", "10", "--heading", "0.3", "--climb", "1"])):
+        json_path = out / f"{name}.json"
+        assert trim_main(["--plant", fmus[name], *flight, "--out", str(json_path)]) == 0
+        t = json.loads(json_path.read_text())
+        assert t.pop("plant") == fmus[name]
+        trims.append(t)
+    npz = out / "lin.npz"
+    argv = ["--plant", fmus["HeliPlantHiFi"], "--controller", fmus["HeliController"], "--forward", "10"]
+    assert linearize_main([*argv, "--closed-loop", "--npz", str(npz)]) == 0
+    with np.load(npz) as z:
+        return trims, {k: z[k] for k in z.files}
+
+
+def test_fmi3_trims_and_linearisations_are_fmi2s_bit_for_bit(fmi2_fmus, fmi3_fmus, tmp_path):
+    # the same Rust model behind both ABIs: every trim value (JSON's repr of the float64), every
+    # matrix entry (its bytes) and the closed loop's A are the same, not only close
+    (tmp_path / "2").mkdir()
+    (tmp_path / "3").mkdir()
+    trims2, arrays2 = _trim_and_linearisation(fmi2_fmus, tmp_path / "2")
+    trims3, arrays3 = _trim_and_linearisation(fmi3_fmus, tmp_path / "3")
+    assert trims3 == trims2
+    assert trims2[1]["residual"] <= 1e-10 and trims2[1]["attitude"]["psi"] == 0.3
+    assert set(arrays3) == set(arrays2) and "A_closed_loop" in arrays2
+    for key, a2 in arrays2.items():
+        a3 = arrays3[key]
+        assert a3.dtype == a2.dtype and a3.shape == a2.shape, key
+        assert a3.tobytes() == a2.tobytes(), key
