@@ -92,7 +92,8 @@ class _Bound:
     """A plant whose output derivatives are `rates`, a controller that keeps what is set."""
 
     def __init__(self, rates: np.ndarray):
-        self.rates, self.set_values = rates, []
+        self.rates = rates
+        self.set_values: list[np.ndarray] = []
 
     def bind_output_derivatives(self, vrs, orders, buf):
         assert len(vrs) == len(orders) == len(buf) == self.rates.size
@@ -126,8 +127,7 @@ def test_the_intermediate_inputs_are_the_extrapolation_of_the_plants_outputs(tmp
     rates = rng.normal(size=(order, n))
     attitude = [names.index(f"R_{i}{j}") for i in (1, 2, 3) for j in (1, 2, 3)]
     base[attitude] = r0.ravel()
-    hat = np.array([[0, -omega[2], omega[1]], [omega[2], 0, -omega[0]], [-omega[1], omega[0], 0]])
-    hat_dot = np.array([[0, -omega_dot[2], omega_dot[1]], [omega_dot[2], 0, -omega_dot[0]], [-omega_dot[1], omega_dot[0], 0]])
+    hat, hat_dot = (np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]]) for w in (omega, omega_dot))
     rates[0][attitude] = (r0 @ hat).ravel()  # R' = R w^x
     if order > 1:
         rates[1][attitude] = (r0 @ (hat @ hat + hat_dot)).ravel()  # R'' = R ((w^x)^2 + w'^x)
