@@ -526,30 +526,37 @@ impl Model for ControllerModel {
         h: f64,
         source: &mut dyn InputSource,
     ) -> Result<(), ModelError> {
-        // The master's inputs at each RK4 stage time after t (FMI 3.0
+        // The master's inputs at the RK4 stage times after t (FMI 3.0
         // Intermediate Update Mode; the counterpart of FMI 2.0's input
-        // derivatives, the master extrapolating): asked once per time, as
-        // the stages of a substep share their middle and the last stage is
-        // the next substep's first.
-        let asked = RefCell::new((self.inputs, t));
+        // derivatives, the master extrapolating). Asked once per time and in
+        // increasing order: the stages of a substep share their middle, and
+        // a substep starts where the last ended (the stepper asks for the
+        // middle first), so the last two answers are kept.
+        let asked = RefCell::new([(t, self.inputs); 2]); // [latest, previous]
         let source = RefCell::new(source);
         let stepped = self.controller.do_step_varying(t, h, |s| {
-            let (values, last) = &mut *asked.borrow_mut();
             let time = t + s;
-            if time != *last {
-                *last = time;
-                source.borrow_mut().inputs_at(time, &mut |vr, x| {
-                    if let Some(i) = inputs::index(vr) {
-                        values[i] = x;
-                    }
-                });
-            }
-            let u = inputs_of(values);
+            let mut asked = asked.borrow_mut();
+            let near = |(at, _): &(f64, InputValues)| (time - at).abs() <= time_eps(time);
+            let values = match asked.iter().find(|a| near(a)) {
+                Some((_, values)) => *values,
+                None => {
+                    let mut values = asked[0].1;
+                    source.borrow_mut().inputs_at(time, &mut |vr, x| {
+                        if let Some(i) = inputs::index(vr) {
+                            values[i] = x;
+                        }
+                    });
+                    *asked = [(time, values), asked[0]];
+                    values
+                }
+            };
+            let u = inputs_of(&values);
             (u.meas, u.external)
         });
         stepped.map_err(ModelError::from_display)?;
         // The values set last remain the inputs (FMI 3.0).
-        self.inputs = asked.into_inner().0;
+        self.inputs = asked.into_inner()[0].1;
         self.time = t + h;
         self.outputs = None;
         self.measuring = true;

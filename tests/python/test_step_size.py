@@ -3,6 +3,10 @@ with the plant's output derivatives handed to the controller as input
 derivatives (heli-cosim's --input-derivatives), against Model Exchange at
 1e-8 (conftest's me_60s_run) at the 15 probe times of heli_cosim.agreement.
 
+FMI 3.0 has no input derivatives; its controller takes its inputs inside
+each step from the master instead (Intermediate Update Mode), which heli-cosim
+extrapolates from the same output derivatives.
+
 The share of the tolerance 5 cm + 3 % ||p_e|| per step is
 scripts/step_size.py's table in docs/step_size.md (measured there: 20 ms is
 reported, not asserted). What is asserted of "derivatives off", the loop as
@@ -26,6 +30,33 @@ def test_input_derivatives_hold_the_continuous_path_at_5_and_10_ms(controller_fm
     a = cosim_agreement(controller_fmu, plant_fmu, (names, data), step, input_derivatives=1)
     assert np.all(np.isfinite(a.distance))
     assert a.share.max() <= 1.0, a.worst
+
+
+@pytest.mark.parametrize("step", [0.005, 0.01])
+def test_fmi3_intermediate_update_holds_the_continuous_path_at_5_and_10_ms(fmi3_fmus, me_60s_run, step):
+    """The FMI 3.0 pair: the controller's inputs set inside its steps by the
+    master (Intermediate Update Mode), extrapolated from the plant's output
+    derivatives."""
+    names, data, _, _ = me_60s_run
+    ctrl, plant = fmi3_fmus["HeliController"], fmi3_fmus["HeliPlant"]
+    a = cosim_agreement(ctrl, plant, (names, data), step, input_derivatives=1)
+    assert np.all(np.isfinite(a.distance))
+    assert a.share.max() <= 1.0, a.worst
+    held = cosim_agreement(ctrl, plant, (names, data), step, input_derivatives=0)
+    assert held.share.max() > 2 * a.share.max()  # the extrapolation acts
+
+
+def test_fmi3_intermediate_update_flies_as_fmi2_input_derivatives(fmi2_fmus, fmi3_fmus):
+    """The same extrapolation, evaluated by the master (FMI 3.0) or by the
+    controller (FMI 2.0): the same path to rounding over 60 s at 10 ms."""
+    runs = [
+        heli_cosim.run_cosim(fmus["HeliController"], fmus["HeliPlant"], stop_time=60.0, step=0.01, input_derivatives=1)
+        for fmus in (fmi2_fmus, fmi3_fmus)
+    ]
+    (names, two), (names3, three) = runs
+    assert names == names3
+    position = [names.index(f"p_{axis}") for axis in "xyz"]
+    np.testing.assert_allclose(three[:, position], two[:, position], rtol=0, atol=1e-6)
 
 
 def test_an_fmi3_plant_hands_over_the_same_derivatives(fmi2_fmus, fmi3_fmus):

@@ -5,6 +5,8 @@
 
 mod robust;
 
+use fmi_master::raw::IntermediateUpdate;
+use fmi_master::recorder::Recorder;
 use robust::*;
 
 /// The plant's measurement outputs p, v, R (row by row), ω; the
@@ -252,4 +254,177 @@ fn input_derivative_misuse_is_an_error_with_a_message_and_changes_nothing() {
     assert_eq!(p.set_input_derivatives(&[100], &[1], &[0.5]), ERROR);
     let e = p.log.errors().pop().unwrap_or_default();
     assert!(e.contains("canInterpolateInputs=\"false\""), "{e}");
+}
+
+/// The FMI 3.0 controller with the master's intermediate-update callback,
+/// setting `required`, at hover.
+fn hovering_intermediate<'a>(fmu: &'a RawFmu, required: &[u32]) -> RawInstance<'a> {
+    let rec = std::sync::Arc::new(Recorder::default());
+    let inst = fmu
+        .instantiate_intermediate(c"intermediate", Some(required), required.len(), &rec)
+        .unwrap_or_else(|| panic!("instantiation failed: {:?}", rec.all()));
+    hover(inst)
+}
+
+/// The measurement `s` after the step's start from its values `u0` and
+/// rates of orders 1 and 2, as a master extrapolates it: u + u' s + u'' s²/2,
+/// R on SO(3) at the body rates (Rᵀ Ṙ)^∨ and (Rᵀ R̈)^∨.
+fn extrapolated(u0: &[f64], rates: [&[f64]; 2], s: f64) -> Vec<f64> {
+    use nalgebra::Matrix3;
+    let half_s2 = 0.5 * s * s;
+    let mut u: Vec<f64> = (0..u0.len())
+        .map(|i| u0[i] + (rates[0][i] * s + rates[1][i] * half_s2))
+        .collect();
+    let matrix = |x: &[f64]| Matrix3::from_row_slice(&x[6..15]);
+    let r0 = matrix(u0);
+    let [omega, omega_dot] = rates.map(|d| heli::so3::vee(&(r0.transpose() * matrix(d))));
+    let r = r0 * heli::so3::exp(&(omega * s + omega_dot * half_s2));
+    for i in 0..3 {
+        for j in 0..3 {
+            u[6 + 3 * i + j] = r[(i, j)];
+        }
+    }
+    u
+}
+
+#[test]
+fn fmi3_intermediate_inputs_are_fmi2_input_derivatives_evaluated_by_the_master() {
+    let (vrs, first) = rates();
+    let mut second = vec![0.0; 18];
+    second[3..6].copy_from_slice(&[0.1, 0.1, -0.1]);
+    let h = 0.01;
+
+    // FMI 2.0: the rates as input derivatives.
+    let fmu2 = controller(Version::Fmi2);
+    let two = hovering(&fmu2);
+    assert_eq!(two.set_input_derivatives(&vrs, &[1; 18], &first), OK);
+    assert_eq!(two.set_input_derivatives(&vrs, &[2; 18], &second), OK);
+    assert_eq!(two.do_step(0.0, h), OK);
+
+    // FMI 3.0: the same extrapolation, set by the master when called back.
+    let fmu3 = controller(Version::Fmi3);
+    let three = hovering_intermediate(&fmu3, &vrs);
+    let mut u0 = vec![0.0; 18];
+    assert_eq!(three.get_real(&vrs, &mut u0), OK);
+    let mut calls = Vec::new();
+    let mut answer = |update: IntermediateUpdate, inst: &RawInstance<'_>| {
+        calls.push(update);
+        let u = extrapolated(&u0, [&first, &second], update.time);
+        assert_eq!(inst.set_real(&vrs, &u), OK);
+    };
+    assert_eq!(three.do_step_intermediate(0.0, h, &mut answer), OK);
+    assert!(three.log.errors().is_empty(), "{:?}", three.log.errors());
+
+    // The same law at the same inputs, but for the start of each substep
+    // after the first, which takes the inputs of the last one's end (the
+    // same time to an ulp).
+    for (a, b) in internal(&three).iter().zip(internal(&two)) {
+        assert!((a - b).abs() <= 1e-13 * (1.0 + b.abs()), "{a} vs {b}");
+    }
+    // Asked inside the step, once per RK4 stage time after its start (two
+    // per 1 ms substep), in increasing order, for inputs only.
+    assert_eq!(calls.len(), 20);
+    assert!(calls.windows(2).all(|w| w[0].time < w[1].time));
+    assert!(calls.iter().all(|c| c.time > 0.0 && c.time <= h + 1e-15));
+    assert!(calls
+        .iter()
+        .all(|c| c.set_requested && !c.get_allowed && !c.step_finished && !c.can_return_early));
+    // The values set last remain the inputs.
+    let mut after = vec![0.0; 18];
+    assert_eq!(three.get_real(&vrs, &mut after), OK);
+    assert_eq!(after, extrapolated(&u0, [&first, &second], calls[19].time));
+}
+
+#[test]
+fn fmi3_intermediate_update_misuse_is_refused_with_a_message_and_changes_nothing() {
+    let fmu = controller(Version::Fmi3);
+    let h = 0.01;
+    let held_inst = hovering(&fmu);
+    assert_eq!(held_inst.do_step(0.0, h), OK);
+    let held = internal(&held_inst);
+
+    let inst = hovering_intermediate(&fmu, &[100]);
+    let mut statuses = Vec::new();
+    let mut misuse = |_: IntermediateUpdate, inst: &RawInstance<'_>| {
+        statuses.push(inst.set_real(&[101], &[0.5])); // not required
+        statuses.push(inst.set_real(&[100], &[f64::NAN]));
+        statuses.push(inst.set_real(&[100, 101], &[0.5, 0.5])); // one of them not required
+        let mut y = [0.0];
+        statuses.push(inst.get_real(&[200], &mut y)); // no intermediate outputs
+        statuses.push(inst.set_integer(&[50], &[1]));
+        statuses.push(inst.do_step(0.0, h));
+    };
+    assert_eq!(inst.do_step_intermediate(0.0, h, &mut misuse), OK);
+    assert_eq!(statuses.len(), 6 * 20);
+    assert!(statuses.iter().all(|&s| s == ERROR), "{statuses:?}");
+    let errors = inst.log.errors();
+    for named in [
+        "fmi3SetFloat64: value reference 101 is not among the requiredIntermediateVariables",
+        "fmi3SetFloat64: value NaN for 'p_x' (vr 100) is not finite",
+        "fmi3GetFloat64: not allowed in Intermediate Update Mode",
+        "fmi3SetInt32: not allowed in Intermediate Update Mode",
+        "fmi3DoStep: not allowed in Intermediate Update Mode",
+    ] {
+        assert!(
+            errors.iter().any(|e| e.contains(named)),
+            "{named}: {errors:?}"
+        );
+    }
+    // Nothing set: the held inputs' step, to rounding.
+    for (a, b) in internal(&inst).iter().zip(&held) {
+        assert!((a - b).abs() <= 1e-12 * (1.0 + b.abs()), "{a} vs {b}");
+    }
+    // Usable after: the next step goes on.
+    assert_eq!(inst.do_step_intermediate(h, h, &mut |_, _| {}), OK);
+}
+
+#[test]
+fn fmi3_intermediate_variables_are_the_controllers_real_inputs() {
+    let rec = std::sync::Arc::new(Recorder::default());
+    let ctrl = controller(Version::Fmi3);
+    for (fmu, required, n, named) in [
+        (
+            &ctrl,
+            Some(&[100, 0][..]),
+            2,
+            "'l_p' (vr 0) is not an intermediate variable",
+        ),
+        (
+            &ctrl,
+            Some(&[100, 777][..]),
+            2,
+            "unknown value reference 777",
+        ),
+        (
+            &ctrl,
+            None,
+            2,
+            "requiredIntermediateVariables is a null pointer",
+        ),
+        (
+            &plant(Version::Fmi3),
+            Some(&[100][..]),
+            1,
+            "has no intermediate variables",
+        ),
+    ] {
+        rec.clear();
+        assert!(fmu
+            .instantiate_intermediate(c"x", required, n, &rec)
+            .is_none());
+        let e = rec.errors().pop().unwrap_or_default();
+        assert!(e.contains(named), "{e}");
+    }
+    // The callback with nothing to set: held inputs, bit for bit, and no
+    // callback.
+    let held_inst = hovering(&ctrl);
+    assert_eq!(held_inst.do_step(0.0, 0.01), OK);
+    let inst = hovering_intermediate(&ctrl, &[]);
+    let mut called = 0;
+    assert_eq!(
+        inst.do_step_intermediate(0.0, 0.01, &mut |_, _| called += 1),
+        OK
+    );
+    assert_eq!(called, 0);
+    assert_eq!(internal(&inst), internal(&held_inst));
 }

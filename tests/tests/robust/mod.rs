@@ -240,7 +240,11 @@ pub fn in_state<'a>(fmu: &'a RawFmu, id: &str, ty: Ty, state: St) -> RawInstance
 /// A CS controller at hover (reference = 2) after initialisation, fed a
 /// measurement near the hover point.
 pub fn hovering(fmu: &RawFmu) -> RawInstance<'_> {
-    let inst = fmu.instantiate("attitude", CS);
+    hover(fmu.instantiate("attitude", CS))
+}
+
+/// [`hovering`] of an instance made otherwise.
+pub fn hover(inst: RawInstance<'_>) -> RawInstance<'_> {
     assert_eq!(inst.setup_experiment(None, 0.0, Some(10.0)), OK);
     assert_eq!(inst.set_integer(&[50], &[2]), OK);
     assert_eq!(inst.enter_initialization_mode(), OK);
