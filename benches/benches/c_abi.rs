@@ -7,8 +7,12 @@ mod common;
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
+use std::sync::Arc;
+
 use benches::{controller_path, plant_path, Fmu, FmuState, Instance, Version};
 use criterion::{criterion_group, criterion_main, Criterion};
+use fmi_master::raw::{IntermediateUpdate, RawFmu, RawInstance, RawState, CS};
+use fmi_master::recorder::Recorder;
 
 const H: f64 = 1e-3;
 const STOP: f64 = 1e9;
@@ -237,6 +241,75 @@ fn plant_jacobian(c: &mut Criterion, label: &str, path: &std::path::Path) {
     );
 }
 
+/// The FMI 3.0 controller at a 10 ms step, inputs held against its inputs
+/// set by the master in the intermediate-update callback at each of the 20
+/// stage times inside the step (p, v, ω extrapolated linearly, R held).
+fn controller_intermediate_step(c: &mut Criterion) {
+    let fmu = RawFmu::load_version(&controller_path(), Version::Fmi3).expect("load");
+    let vrs: Vec<u32> = (100..118).collect();
+    let rec = Arc::new(Recorder::default());
+    let hover = |inst: &RawInstance<'_>| {
+        inst.setup_experiment(None, 0.0, Some(STOP));
+        inst.set_integer(&[50], &[2]); // reference: hover
+        inst.enter_initialization_mode();
+        inst.exit_initialization_mode();
+        inst.set_real(
+            &[100, 101, 102, 103, 104, 105],
+            &[0.2, -0.1, 9.5, 0.3, 0.1, -0.2],
+        );
+    };
+    let held = fmu.instantiate("held", CS);
+    let linked = fmu
+        .instantiate_intermediate(c"intermediate", Some(&vrs), vrs.len(), &rec)
+        .expect("instantiate with the callback");
+    let mut rates = [0.0; PLANT_TO_CONTROLLER];
+    rates[..6].copy_from_slice(&[0.3, 0.1, -0.2, 0.4, -0.3, 0.2]);
+    rates[15..].copy_from_slice(&[0.01, 0.02, -0.03]);
+    for (inst, with_callback) in [(&held, false), (&linked, true)] {
+        hover(inst);
+        let mut u0 = [0.0; PLANT_TO_CONTROLLER];
+        inst.get_real(&vrs, &mut u0);
+        let mut start = RawState::null();
+        inst.get_fmu_state(Some(&mut start));
+        let name = if with_callback {
+            "fmi3 controller doStep 10ms with intermediate update (18 inputs set at 20 callbacks)"
+        } else {
+            "fmi3 controller doStep 10ms, inputs held"
+        };
+        let mut u = [0.0; PLANT_TO_CONTROLLER];
+        let t0 = std::cell::Cell::new(0.0);
+        let mut answer = |update: IntermediateUpdate, inst: &RawInstance<'_>| {
+            let s = update.time - t0.get();
+            for i in 0..PLANT_TO_CONTROLLER {
+                u[i] = u0[i] + rates[i] * s;
+            }
+            inst.set_real(&vrs, &u);
+        };
+        c.bench_function(&format!("c_abi/{name}"), |b| {
+            b.iter_custom(|iters| {
+                common::chunked(
+                    iters,
+                    CHUNK / 10,
+                    &mut (),
+                    |_| {
+                        inst.set_fmu_state(Some(&start));
+                    },
+                    |_, k| {
+                        let t = 10.0 * H * k as f64;
+                        if with_callback {
+                            t0.set(t);
+                            inst.do_step_intermediate(t, 10.0 * H, &mut answer);
+                        } else {
+                            inst.do_step(t, 10.0 * H);
+                        }
+                    },
+                )
+            })
+        });
+        inst.free_fmu_state(Some(&mut start));
+    }
+}
+
 fn benches(c: &mut Criterion) {
     for (version, names) in Version::ALL.into_iter().zip(&NAMES) {
         let ctl = Fmu::load_version(&controller_path(), version);
@@ -245,6 +318,7 @@ fn benches(c: &mut Criterion) {
         per_fmu(c, names, "plant", &plant);
         controller_step(c, names, &ctl, &plant);
     }
+    controller_intermediate_step(c);
     plant_jacobian(c, "plant", &plant_path());
     plant_jacobian(
         c,
