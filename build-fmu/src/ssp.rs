@@ -278,8 +278,8 @@ pub fn write_closed_loop(
         (p_name.as_str(), &plant_bytes),
     ];
     files.extend(sets.iter().map(|(n, x)| (n.as_str(), x.as_bytes())));
-    crate::write_zip(path, &files)?;
-    let entries = crate::read_zip(path)?;
+    crate::archive::write_zip(path, &files)?;
+    let entries = crate::archive::read_zip(path)?;
     let n_connections = ssd.matches("<ssd:Connection ").count();
     let n_bindings = ssd.matches("<ssd:ParameterBinding ").count();
     if entries.len() != 3 + GAIN_SETS.len() || n_connections < 22 || n_bindings != GAIN_SETS.len() {
