@@ -11,7 +11,8 @@ use std::sync::Arc;
 
 use benches::{controller_path, plant_path, Fmu, FmuState, Instance, Version};
 use criterion::{criterion_group, criterion_main, Criterion};
-use fmi_master::raw::{IntermediateUpdate, RawFmu, RawInstance, RawState, CS};
+use fmi_master::intermediate::IntermediateUpdate;
+use fmi_master::raw::{RawFmu, RawInstance, RawState, CS};
 use fmi_master::recorder::Recorder;
 
 const H: f64 = 1e-3;

@@ -19,6 +19,7 @@ pub mod archive;
 pub mod fns2;
 pub mod fns3;
 pub mod fuzz;
+pub mod intermediate;
 pub mod library;
 pub mod master;
 pub mod model_description;

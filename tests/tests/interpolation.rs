@@ -5,7 +5,7 @@
 
 mod robust;
 
-use fmi_master::raw::IntermediateUpdate;
+use fmi_master::intermediate::IntermediateUpdate;
 use fmi_master::recorder::Recorder;
 use robust::*;
 
