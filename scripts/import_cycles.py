@@ -2,6 +2,7 @@
 `crate::x::` paths, `super::`) and of the runner package (relative imports).
 
     python3 scripts/import_cycles.py          # prints the graph's cycles, exit 1 if any
+    python3 scripts/import_cycles.py --graph fmi-master --graph runner   # and those graphs, module by module
 
 A module is a file: `src/a/b.rs` or `src/a/b/mod.rs` is `a::b`, and an import
 of `crate::a::b::Item` counts as one of `a::b` (or of `a` if `a::b` is no
@@ -108,6 +109,12 @@ def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
 
 
 def main() -> int:
+    import argparse
+
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--graph", action="append", default=[], metavar="CRATE",
+                    help="also print this crate's graph (a directory name, or runner)")
+    args = ap.parse_args()
     sys.setrecursionlimit(10000)
     graphs: dict[str, dict[str, set[str]]] = {}
     for manifest in sorted(ROOT.glob("*/Cargo.toml")):
@@ -115,6 +122,14 @@ def main() -> int:
         if src.is_dir():
             graphs[manifest.parent.name] = rust_graph(src)
     graphs["runner (heli_cosim)"] = python_graph(ROOT / "runner" / "src" / "heli_cosim")
+    for wanted in args.graph:
+        owner = next((o for o in graphs if o == wanted or o.startswith(wanted + " ")), None)
+        if owner is None:
+            print(f"import_cycles: --graph {wanted}: no such crate or package (have: {', '.join(graphs)})")
+            return 2
+        print(f"{owner}:")
+        for module in sorted(graphs[owner]):
+            print(f"  {module} -> {', '.join(sorted(graphs[owner][module])) or '(nothing)'}")
     bad = 0
     for owner, graph in graphs.items():
         for component in cycles(graph):
