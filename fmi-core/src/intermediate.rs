@@ -14,6 +14,7 @@
 
 use std::cell::{Cell, RefCell};
 use std::ptr;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use crate::logging::Logger;
 use crate::model::{InputSource, Model, ModelError};
@@ -101,8 +102,23 @@ thread_local! {
     static INNERMOST: Cell<*const Session<'static>> = const { Cell::new(ptr::null()) };
 }
 
+/// Steps with a session running in the process: while none is, every call
+/// skips the thread-local look-up (a function call in a shared library).
+/// A thread always sees its own sessions counted.
+static SESSIONS: AtomicUsize = AtomicUsize::new(0);
+
 /// The session of a step of the instance `handle` running on this thread.
+#[inline(always)]
 pub fn with_session<R>(handle: *const (), f: impl FnOnce(&Session<'_>) -> R) -> Option<R> {
+    if SESSIONS.load(Ordering::Relaxed) == 0 {
+        return None;
+    }
+    find_session(handle, f)
+}
+
+#[cold]
+#[inline(never)]
+fn find_session<R>(handle: *const (), f: impl FnOnce(&Session<'_>) -> R) -> Option<R> {
     let mut p = INNERMOST.with(Cell::get);
     while !p.is_null() {
         // SAFETY: every pointer in the list is a session registered by
@@ -125,12 +141,14 @@ impl Active {
         session.outer = INNERMOST.with(Cell::get);
         let p: *const Session<'_> = session;
         INNERMOST.with(|top| top.set(p.cast()));
+        SESSIONS.fetch_add(1, Ordering::Relaxed);
         Active
     }
 }
 
 impl Drop for Active {
     fn drop(&mut self) {
+        SESSIONS.fetch_sub(1, Ordering::Relaxed);
         INNERMOST.with(|top| {
             // SAFETY: the innermost session is the one this guard entered;
             // it is still alive (the guard drops first).
