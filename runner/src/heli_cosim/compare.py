@@ -1,71 +1,17 @@
-"""heli-compare: fly every parameter set of an SSP (the paper's gains and the
-set that holds the mass drop) through heli-cosim, each into OUT/NAME/, then
-compare them: OUT/comparison.png (position and attitude errors of each),
-OUT/summary.md (the README's table, and which set is which and why) and
-OUT/report.html (both runs on one page)."""
+"""heli-compare's comparison of runs flown from the parameter sets of one SSP:
+OUT/comparison.png (position and attitude errors of each), OUT/summary.md (the
+README's table, and which set is which and why) and OUT/report.html (both runs
+on one page)."""
 
 from __future__ import annotations
 
-import argparse
 import os
-import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 from .errors import RunnerError
 from .parameters import value_with_overrides
 from .report.run import FlownRun, write_report
 from .report.table import markdown_table
-
-DEFAULT_SSP = "dist/HeliClosedLoop.ssp"
-
-
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="heli-compare", allow_abbrev=False,
-        description="Fly each parameter set of an SSP through heli-cosim (into OUT/NAME/), then write "
-        "OUT/comparison.png, OUT/summary.md and OUT/report.html. Every other argument goes to heli-cosim "
-        "(--interface, --stop-time, --set, ...); with --controller/--plant it is heli-cosim itself (one run "
-        "into OUT).",
-    )
-    p.add_argument("--ssp", default=DEFAULT_SSP, metavar="FILE.ssp", help="the system (default: %(default)s)")
-    p.add_argument(
-        "--parameter-set", metavar="NAME", action="append", default=[],
-        help="fly only this set (repeatable; default: every set of the SSP, in its order)",
-    )
-    p.add_argument("--out", default="results", help="output directory (default: %(default)s/)")
-    p.add_argument("--quiet", action="store_true", help="print errors only")
-    return p
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    from .cli import cosim as cli
-
-    args, rest = build_parser().parse_known_args(argv)
-    quiet = ["--quiet"] if args.quiet else []
-    if any(a.split("=", 1)[0] in ("--controller", "--plant") for a in rest):
-        # the FMUs named one by one: one run, as heli-cosim flies it
-        return cli.main([*rest, *quiet, "--out", args.out])
-    say: Callable[..., None] = (lambda *a, **k: None) if args.quiet else print
-    try:
-        sets = args.parameter_set or parameter_sets(args.ssp)
-    except RunnerError as e:
-        print(f"heli-compare: error: {e}", file=sys.stderr)
-        return e.exit_code
-    flown: list[FlownRun] = []
-    for name in sets:
-        say(f"== parameter set {name} -> {os.path.join(args.out, name)}/")
-        argv_set = [*rest, *quiet, "--ssp", args.ssp, "--parameter-set", name, "--out", os.path.join(args.out, name)]
-        rc = cli.main(argv_set, flown)
-        if rc != 0:
-            return rc
-    if len(flown) < 2:
-        return 0
-    written = write_comparison(flown, args.out)
-    say("")
-    say(open(written[1], encoding="utf-8").read())
-    say("wrote " + ", ".join(written))
-    return 0
-
 
 def parameter_sets(ssp: str) -> list[str]:
     from .ssp import load_ssp
@@ -160,7 +106,3 @@ def comparison_figure(runs: Sequence[FlownRun], path: str) -> str:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

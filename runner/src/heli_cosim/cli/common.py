@@ -3,13 +3,50 @@ library's messages go."""
 
 from __future__ import annotations
 
+import argparse
+import contextlib
 import logging
 import sys
-from collections.abc import Callable
+import warnings
+from collections.abc import Callable, Iterator
+from typing import TextIO
 
 from ..errors import RunnerError
 
 INTERRUPTED = 130
+
+
+def add_out(p: argparse.ArgumentParser, default: str | None = "results") -> None:
+    """`--out DIR`: where a command writes its files (required without a default)."""
+    if default is None:
+        p.add_argument("--out", required=True, help="output directory")
+    else:
+        p.add_argument("--out", default=default, help="output directory (default: %(default)s/)")
+
+
+def add_quiet(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--quiet", action="store_true", help="print errors only")
+
+
+def say_unless(quiet: bool) -> Callable[..., None]:
+    """The command's own lines: `print`, or nothing with --quiet."""
+    return (lambda *a, **k: None) if quiet else print
+
+
+def show_warnings() -> None:
+    """A library warning (warnings.warn) reads `warning: message` on stderr."""
+
+    def show(
+        message: Warning | str,
+        category: type[Warning],
+        filename: str,
+        lineno: int,
+        file: TextIO | None = None,
+        line: str | None = None,
+    ) -> None:
+        print(f"warning: {message}", file=sys.stderr)
+
+    warnings.showwarning = show
 
 
 def configure_logging(quiet: bool) -> None:
@@ -49,3 +86,14 @@ def run(prog: str, body: Callable[[], int], interrupted: Callable[[], str] | Non
         more = interrupted() if interrupted is not None else ""
         print(f"{prog}: interrupted{'; ' + more if more else ''}", file=sys.stderr)
         return INTERRUPTED
+
+
+@contextlib.contextmanager
+def option(flag: str) -> Iterator[None]:
+    """A library error raised inside names the option its input came from:
+    `--ssp x.ssp: no such file` for the library's `x.ssp: no such file`."""
+    try:
+        yield
+    except RunnerError as e:
+        e.args = (f"{flag} {e}",)
+        raise

@@ -8,9 +8,8 @@ import math
 import os
 import sys
 import time
-import warnings
 from collections.abc import Callable, Sequence
-from typing import TYPE_CHECKING, Any, TextIO
+from typing import TYPE_CHECKING, Any
 
 from ..connections import load_side
 from ..cosim import MAX_INPUT_DERIVATIVES
@@ -18,6 +17,7 @@ from ..errors import RunnerError
 from ..fmi import FmiVersion, Interface
 from ..instances import prepare
 from ..modelexchange import METHODS
+from .common import add_out, add_quiet, configure_logging, run, say_unless, show_warnings
 
 if TYPE_CHECKING:
     from ..report import FlownRun
@@ -86,9 +86,9 @@ def build_parser() -> argparse.ArgumentParser:
     me.add_argument("--rtol", type=float, default=1e-8, help="relative tolerance (default: %(default)s)")
     me.add_argument("--atol", type=float, default=1e-8, help="absolute tolerance (default: %(default)s)")
     me.add_argument("--max-step", type=float, default=math.inf, help="maximum solver step [s] (default: none)")
-    p.add_argument("--out", default="results", help="output directory (default: %(default)s/)")
+    add_out(p)
     p.add_argument("--no-plots", action="store_true", help="do not write PNG figures")
-    p.add_argument("--quiet", action="store_true", help="print errors only")
+    add_quiet(p)
     p.add_argument("--fmi-logging", action="store_true", help="instantiate the FMUs with loggingOn=true")
     return p
 
@@ -96,27 +96,9 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None, flown: list[FlownRun] | None = None) -> int:
     """heli-cosim; `flown` (heli-compare) gets the run for a comparison."""
     args = build_parser().parse_args(argv)
-    say: Callable[..., None] = (lambda *a, **k: None) if args.quiet else print
-
-    def warn(
-        message: Warning | str,
-        category: type[Warning],
-        filename: str,
-        lineno: int,
-        file: TextIO | None = None,
-        line: str | None = None,
-    ) -> None:
-        print(f"warning: {message}", file=sys.stderr)
-
-    warnings.showwarning = warn
-    try:
-        return _run(args, say, flown)
-    except RunnerError as e:
-        print(f"heli-cosim: error: {e}", file=sys.stderr)
-        return e.exit_code
-    except KeyboardInterrupt:
-        print("heli-cosim: interrupted", file=sys.stderr)
-        return 130
+    configure_logging(args.quiet)
+    show_warnings()
+    return run("heli-cosim", lambda: _run(args, say_unless(args.quiet), flown))
 
 
 def _run(args: argparse.Namespace, say: Callable[..., None], flown: list[FlownRun] | None = None) -> int:

@@ -9,8 +9,8 @@ from collections import Counter
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from ..errors import RunnerError
 from ..fmi import Interface
+from .common import add_out, add_quiet, configure_logging, run, say_unless
 
 #: the exit code of a campaign that flew every run, some of them broken
 SOME_BROKEN = 3
@@ -24,7 +24,7 @@ def build_parser() -> argparse.ArgumentParser:
         "(a row per run), campaign.json and figures into --out; --resume finishes an interrupted campaign.",
     )
     p.add_argument("campaign", help="the campaign file (TOML)")
-    p.add_argument("--out", required=True, help="output directory")
+    add_out(p, default=None)
     p.add_argument(
         "--scheduler", metavar="tls://HOST:PORT", help="run on this Dask scheduler (dask scheduler / dask worker, "
         "dask-jobqueue, dask-kubernetes, ...) instead of a local cluster; tls:// with certificates (--tls-* or "
@@ -41,14 +41,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true", help="run only the runs missing from --out, then merge")
     p.add_argument("--check", action="store_true", help="check the campaign file, print its runs' count, run nothing")
     p.add_argument("--no-plots", action="store_true", help="do not write the figures")
-    p.add_argument("--quiet", action="store_true", help="print errors only")
+    add_quiet(p)
     return p
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    say: Callable[..., None] = (lambda *a, **k: None) if args.quiet else print
     if args.scheduler is not None and args.workers is not None:
         parser.error("--workers sizes the local cluster; it cannot be given with --scheduler")
     tls = {o: getattr(args, o) for o in ("tls_ca_file", "tls_cert", "tls_key") if getattr(args, o) is not None}
@@ -65,23 +64,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         v = getattr(args, opt)
         if v is not None and v < 1:
             parser.error(f"--{opt.replace('_', '-')} must be >= 1, got {v}")
-    try:
-        return _run(args, say)
-    except RunnerError as e:
-        print(f"heli-campaign: error: {e}", file=sys.stderr)
-        return e.exit_code
-    except KeyboardInterrupt:
-        print(
-            f"heli-campaign: interrupted; the finished chunks are in {args.out}/parts. Finish with:\n"
-            f"  heli-campaign {args.campaign} --out {args.out} --resume",
-            file=sys.stderr,
-        )
-        return 130
+    configure_logging(args.quiet)
+    return run(
+        "heli-campaign", lambda: _run(args, say_unless(args.quiet)),
+        lambda: f"the finished chunks are in {args.out}/parts. Finish with:\n"
+        f"  heli-campaign {args.campaign} --out {args.out} --resume",
+    )
 
 
 def _run(args: argparse.Namespace, say: Callable[..., Any]) -> int:
-    from . import engine, spec
-    from .worker import BROKEN, OK
+    from ..campaign import engine, spec
+    from ..campaign.worker import BROKEN, OK
 
     c = spec.load(args.campaign)
     varied = [a.name for a in c.axes if a.varied]
@@ -115,7 +108,7 @@ def _run(args: argparse.Namespace, say: Callable[..., Any]) -> int:
     for line in why_broken(broken):
         say(line)
     if not args.no_plots and len(table):
-        from .figures import make_figures
+        from ..campaign.figures import make_figures
 
         written = make_figures(c, table, os.path.join(args.out, "figures"))
         if written:
@@ -124,7 +117,7 @@ def _run(args: argparse.Namespace, say: Callable[..., Any]) -> int:
             say(f"no figures: no run has a value of the campaign's metrics ({counts.get(OK, 0)} of {len(table)} "
                 "runs ok)")
     if len(table):
-        from .report import write_report
+        from ..campaign.report import write_report
 
         say(f"report: {write_report(c, table, args.out, written)}")
     if outcome.lost or len(table) < c.n_runs:
