@@ -7,8 +7,8 @@ import textwrap
 import numpy as np
 import pytest
 
-from heli_cosim.cli import campaign as cli
 from heli_cosim.campaign.spec import CampaignError, key_lines, load
+from heli_cosim.cli import campaign as cli
 from heli_cosim.parameters import parse_set
 from heli_cosim.summary import METRICS
 

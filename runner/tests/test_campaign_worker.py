@@ -10,8 +10,8 @@ import tempfile
 import pytest
 
 from heli_cosim.campaign import worker
-from heli_cosim.cli.campaign import why_broken
 from heli_cosim.campaign.worker import FmuFile, fmu_path, private_dir
+from heli_cosim.cli.campaign import why_broken
 from heli_cosim.errors import RunnerError
 
 BLOB = b"PK\x05\x06 the campaign's bytes"

@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from heli_cosim.cli.cosim import main as heli_cosim
 from heli_cosim.cli.compare import main as heli_compare
+from heli_cosim.cli.cosim import main as heli_cosim
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "runner" / "tests"))
 from browser import PLOTS, Page, chromium_path, pixel_spread  # noqa: E402

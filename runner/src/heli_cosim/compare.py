@@ -13,6 +13,7 @@ from .parameters import value_with_overrides
 from .report.run import FlownRun, write_report
 from .report.table import markdown_table
 
+
 def parameter_sets(ssp: str) -> list[str]:
     from .ssp import load_ssp
 
