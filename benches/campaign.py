@@ -29,7 +29,7 @@ import time
 from pathlib import Path
 from typing import Any
 
-from heli_cosim.campaign import engine, spec
+from heli_cosim.campaign import engine, spec, validate
 from heli_cosim.cosim import initialize, run_cosim
 from heli_cosim.fmi import Interface
 from heli_cosim.instances import Instance, prepare
@@ -128,7 +128,7 @@ def campaign_file(d: str, runs: int, stop: float) -> spec.Campaign:
     path = os.path.join(d, "bench.toml")
     with open(path, "w") as f:
         f.write(textwrap.dedent(CAMPAIGN.format(controller=CONTROLLER, plant=PLANT, stop=stop, runs=runs)))
-    return spec.load(path)
+    return validate.load(path)
 
 
 def worker_cpu(client: Any) -> float:

@@ -104,7 +104,7 @@ def map_figure(path: Path, plant_dir: Path, hifi_dir: Path) -> None:
     import matplotlib.pyplot as plt
 
     from heli_cosim.campaign.figures import _columns, _map
-    from heli_cosim.campaign.spec import load
+    from heli_cosim.campaign.validate import load
 
     fig, panels = plt.subplots(2, 2, figsize=(10, 7.6), squeeze=False)
     for j, (name, out_dir, campaign) in enumerate(

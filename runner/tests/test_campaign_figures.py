@@ -7,8 +7,8 @@ import matplotlib.image
 import pyarrow as pa
 
 from heli_cosim.campaign.figures import make_figures
-from heli_cosim.campaign.spec import load
 from heli_cosim.campaign.store import schema
+from heli_cosim.campaign.validate import load
 
 
 def test_histograms_scatters_and_maps_with_a_panel_per_further_axis(tmp_path, md_files):

@@ -7,7 +7,9 @@ import textwrap
 import numpy as np
 import pytest
 
-from heli_cosim.campaign.spec import CampaignError, key_lines, load
+from heli_cosim.campaign.spec import CampaignError
+from heli_cosim.campaign.toml_lines import key_lines
+from heli_cosim.campaign.validate import load
 from heli_cosim.cli import campaign as cli
 from heli_cosim.parameters import parse_set
 from heli_cosim.summary import METRICS

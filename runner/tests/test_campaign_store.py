@@ -7,8 +7,9 @@ import textwrap
 import pyarrow.parquet as pq
 import pytest
 
-from heli_cosim.campaign.spec import CampaignError, load
+from heli_cosim.campaign.spec import CampaignError
 from heli_cosim.campaign.store import Store, fmu_files
+from heli_cosim.campaign.validate import load
 from heli_cosim.campaign.worker import ChunkResult
 
 BODY = """

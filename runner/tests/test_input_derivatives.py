@@ -181,7 +181,7 @@ def test_cli_summary_records_the_order(tmp_path, monkeypatch):
 
 
 def test_a_campaign_takes_the_order_as_heli_cosim_does(tmp_path):
-    from heli_cosim.campaign.spec import load
+    from heli_cosim.campaign.validate import load
 
     c, p = sides_with(tmp_path, PLANT_ORDER_1, INTERPOLATES)
 

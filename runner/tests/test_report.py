@@ -21,8 +21,8 @@ import pytest
 
 from heli_cosim.campaign.figures import make_figures
 from heli_cosim.campaign.report import write_report as write_campaign_report
-from heli_cosim.campaign.spec import load
 from heli_cosim.campaign.store import schema
+from heli_cosim.campaign.validate import load
 from heli_cosim.compare import verdicts, write_comparison
 from heli_cosim.connections import load_side
 from heli_cosim.instances import prepare

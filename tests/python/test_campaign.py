@@ -36,7 +36,8 @@ from pathlib import Path
 import pyarrow.parquet as pq
 import pytest
 
-from heli_cosim.campaign.spec import load, spec_value
+from heli_cosim.campaign.spec import spec_value
+from heli_cosim.campaign.validate import load
 from heli_cosim.cli.cosim import main as heli_cosim
 from heli_cosim.summary import flat_metrics
 

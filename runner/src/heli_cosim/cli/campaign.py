@@ -73,10 +73,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def _run(args: argparse.Namespace, say: Callable[..., Any]) -> int:
-    from ..campaign import engine, spec
+    from ..campaign import engine, validate
     from ..campaign.worker import BROKEN, OK
 
-    c = spec.load(args.campaign)
+    c = validate.load(args.campaign)
     varied = [a.name for a in c.axes if a.varied]
     e = c.experiment
     cs = ""
