@@ -147,8 +147,7 @@ def fly_campaign(c: spec.Campaign, workers: int) -> tuple[engine.Outcome, float]
         sec = cluster.security
         tls = engine.Tls(sec.tls_ca_file, sec.tls_client_cert, sec.tls_client_key)
         with tempfile.TemporaryDirectory() as out:
-            o = engine.run(c, os.path.join(out, "c"), scheduler=cluster.scheduler_address, progress=False,
-                           say=lambda *a, **k: None, tls=tls)
+            o = engine.run(c, os.path.join(out, "c"), scheduler=cluster.scheduler_address, progress=False, tls=tls)
         return o, worker_cpu(client) - cpu0
 
 

@@ -100,7 +100,7 @@ def test_an_output_directory_other_users_can_write_to_is_refused(campaign, tmp_p
     out = tmp_path / "shared"
     out.mkdir()
     os.chmod(out, 0o777)  # parts planted there would be merged as this campaign's runs
-    with pytest.raises(CampaignError, match=r"--out: .*shared is open to other users \(mode 777\)"):
+    with pytest.raises(CampaignError, match=r"output directory: .*shared is open to other users \(mode 777\)"):
         Store(str(out)).open(c, fmu_files(c), resume=False)
     os.chmod(out, 0o755)
     link = tmp_path / "link"
@@ -122,5 +122,7 @@ def test_resume_refuses_a_directory_of_other_columns(campaign, tmp_path):
     m["columns"] = [n for n in m["columns"] if not n.endswith("_sha256")]  # as before the SHA-256 columns
     s.write_manifest(m)
     s.close()
-    with pytest.raises(CampaignError, match=r"other columns \(controller_sha256, plant_sha256\): start a new --out"):
+    with pytest.raises(
+        CampaignError, match=r"other columns \(controller_sha256, plant_sha256\): start a new output directory"
+    ):
         Store(out).open(c, fmu_files(c), resume=True)

@@ -112,13 +112,13 @@ def test_without_the_clusters_certificates_nothing_is_flown(tls_cluster, control
     path = campaign_file(tmp_path / "short.toml", controller_fmu, plant_fmu, SHORT)
     rc, _, stderr = finish(campaign([path, "--out", str(tmp_path / "none"), "--scheduler", address]), timeout=60)
     assert rc == 2
-    assert f"--scheduler {address}: no TLS certificates: give --tls-ca-file and --tls-cert" in stderr
+    assert f"--scheduler {address}: no TLS certificates: give the client's CA file and certificate" in stderr
     # certificates of another CA: the scheduler does not take them (nor they it)
     other = write_pems(tmp_path / "other")
     rc, _, stderr = finish(campaign([path, "--out", str(tmp_path / "other-ca"), "--scheduler", address,
                                      *tls_args(other)]), timeout=90)
     assert rc == 2
-    assert f"--scheduler {address}: cannot connect" in stderr and "--tls-ca-file" in stderr
+    assert f"--scheduler {address}: cannot connect" in stderr and "signed by the CA file given" in stderr
     assert "Traceback" not in stderr
     # the plain-TCP address of a TLS scheduler
     rc, _, stderr = finish(campaign([path, "--out", str(tmp_path / "tcp"), "--scheduler",

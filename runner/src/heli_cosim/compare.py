@@ -8,18 +8,16 @@ from __future__ import annotations
 import os
 from collections.abc import Sequence
 
-from .errors import RunnerError
 from .parameters import value_with_overrides
 from .report.run import FlownRun, write_report
 from .report.table import markdown_table
 
 
 def parameter_sets(ssp: str) -> list[str]:
+    """The names of the SSP's parameter sets, in its order."""
     from .ssp import load_ssp
 
     with load_ssp(ssp) as system:
-        if not system.sets:
-            raise RunnerError(f"--ssp {ssp}: no parameter set to compare (fly it with heli-cosim --ssp)")
         return list(system.sets)
 
 

@@ -6,9 +6,18 @@ from collections.abc import Sequence
 
 
 class RunnerError(Exception):
-    """An error the CLI reports as a message with an exit code."""
+    """An error the CLI reports as a message with an exit code. Its message
+    names no command-line option: `about` says which input of the call it is
+    about (a keyword, e.g. "resume"), and a command names the option it took
+    that input from (cli.common.option)."""
 
     exit_code = 1
+    about: str | None = None
+
+    def __init__(self, *args: object, about: str | None = None):
+        super().__init__(*args)
+        if about is not None:
+            self.about = about
 
 
 class MissingVariablesError(RunnerError):

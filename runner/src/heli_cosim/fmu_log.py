@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable
 from ctypes import byref
 from typing import Any
+
+#: the FMUs' own messages, `[STATUS] text` at INFO (a command shows them even with --quiet)
+logger = logging.getLogger(__name__)
 
 #: fmi2Status / fmi3Status names, by value (the same in both versions)
 STATUS_NAMES = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
@@ -12,7 +16,7 @@ STATUS_NAMES = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
 class FmuLog:
     """The logger callback an instance is created with, of either FMI version:
-    prints each message as fmpy's default logger does (unless `echo` is off)
+    logs each message as fmpy's default logger prints it (unless `echo` is off)
     and keeps the last messages whose status is not OK, so that an error can
     say why. Each FmuLog has its own environment number, by which a message
     finds it.
@@ -20,7 +24,7 @@ class FmuLog:
     FMI 2.0: fmpy's C proxy that formats the variadic messages keeps ONE
     Python logger per process, so every instance gets the same logger function
     and its own componentEnvironment (messages of instances created elsewhere,
-    without one, are printed as fmpy prints them).
+    without one, are logged the same way).
     FMI 3.0: the messages are plain strings, no proxy; fmpy hands the FMU a
     NULL instanceEnvironment (FMU3Slave/FMU3Model.instantiate take none), so
     the environment number is bound into the instance's own callback instead."""
@@ -81,7 +85,7 @@ class FmuLog:
         label = STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status)
         text = message.decode("utf-8", errors="replace")
         if log is None or log.echo:
-            print(f"[{label}] {text}")
+            logger.info("[%s] %s", label, text)
         if log is not None and status != 0:
             log.problems = (log.problems + [text])[-log.KEEP :]
 

@@ -34,7 +34,7 @@ def parse_set(items: Iterable[str] | dict[str, Any] | None) -> list[ParamSpec]:
     specs: list[ParamSpec] = []
     for item in items:
         if "=" not in item:
-            raise ParameterError(f"--set expects NAME=VALUE, got '{item}'")
+            raise ParameterError(f"expects NAME=VALUE, got '{item}'")
         key, raw = item.split("=", 1)
         key, raw = key.strip(), raw.strip()
         target = None
@@ -43,9 +43,9 @@ def parse_set(items: Iterable[str] | dict[str, Any] | None) -> list[ParamSpec]:
                 target, key = role, key[len(role) + 1 :]
                 break
         if not key:
-            raise ParameterError(f"--set: empty variable name in '{item}'")
+            raise ParameterError(f"empty variable name in '{item}'")
         if raw == "":
-            raise ParameterError(f"--set: empty value for '{key}'")
+            raise ParameterError(f"empty value for '{key}'")
         specs.append(ParamSpec(target, key, raw))
     return specs
 

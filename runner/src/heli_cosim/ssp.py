@@ -48,7 +48,7 @@ class SspSystem:
                 return []
         if name not in self.sets:
             known = ", ".join(self.sets) or "none"
-            raise SspError(f"--parameter-set {name}: {self.path} has no such parameter set (it has: {known})")
+            raise SspError(f"{name}: {self.path} has no such parameter set (it has: {known})")
         return list(self.sets[name])
 
     def close(self) -> None:
@@ -75,16 +75,16 @@ def load_ssp(path: str) -> SspSystem:
     from fmpy.ssp.ssd import read_ssd
 
     if not os.path.isfile(path):
-        raise SspError(f"--ssp {path}: no such file")
+        raise SspError(f"{path}: no such file")
     try:
         ssd = read_ssd(path)
     except Exception as e:  # fmpy raises plain Exceptions (schema, zip, XML)
-        raise SspError(f"--ssp {path}: cannot read the SSP: {e}") from None
+        raise SspError(f"{path}: cannot read the SSP: {e}") from None
     components = {c.name: c for c in ssd.system.elements}
     missing = [r for r in ROLES if r not in components]
     if missing:
         raise SspError(
-            f"--ssp {path}: the system needs components named {' and '.join(ROLES)}; "
+            f"{path}: the system needs components named {' and '.join(ROLES)}; "
             f"it has {', '.join(components) or 'none'}"
         )
     tmp = tempfile.mkdtemp(prefix="heli-ssp-")
@@ -94,7 +94,7 @@ def load_ssp(path: str) -> SspSystem:
             for role in ROLES:
                 source = components[role].source
                 if source is None or source not in z.namelist():
-                    raise SspError(f"--ssp {path}: component {role} names source {source!r}, not in the archive")
+                    raise SspError(f"{path}: component {role} names source {source!r}, not in the archive")
                 target = os.path.join(tmp, role, os.path.basename(source))
                 os.makedirs(os.path.dirname(target), exist_ok=True)
                 with z.open(source) as src, open(target, "wb") as dst:
@@ -104,8 +104,8 @@ def load_ssp(path: str) -> SspSystem:
             for binding in components[role].parameterBindings:
                 for ps in binding.parameterValues:
                     if ps.name is None:
-                        raise SspError(f"--ssp {path}: a parameter set bound to {role} has no name")
-                    where = f"--ssp {path}: parameter set {ps.name} ({binding.source or 'inline'})"
+                        raise SspError(f"{path}: a parameter set bound to {role} has no name")
+                    where = f"{path}: parameter set {ps.name} ({binding.source or 'inline'})"
                     system.sets.setdefault(ps.name, []).extend(_specs(ps, role + ".", where))
     except BaseException:
         system.close()
@@ -119,9 +119,9 @@ def read_ssv(path: str) -> list[str]:
     from fmpy.ssp.ssd import read_ssv as fmpy_read_ssv
 
     if not os.path.isfile(path):
-        raise SspError(f"--parameters {path}: no such file")
+        raise SspError(f"{path}: no such file")
     try:
         ps = fmpy_read_ssv(path)
     except Exception as e:
-        raise SspError(f"--parameters {path}: not an SSP 1.0 parameter set: {e}") from None
-    return _specs(ps, "", f"--parameters {path}")
+        raise SspError(f"{path}: not an SSP 1.0 parameter set: {e}") from None
+    return _specs(ps, "", path)

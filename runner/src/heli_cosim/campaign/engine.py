@@ -11,7 +11,7 @@ import math
 import os
 import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
@@ -19,6 +19,8 @@ from typing import Any
 from .spec import Campaign, CampaignError, Run
 from .store import Store, fmu_files
 from .worker import Chunk, run_chunk
+
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -58,8 +60,9 @@ def client_security(scheduler: str, tls: Tls | None) -> Any:
     security = Security()  # the Dask configuration's (attributes set from it at run time)
     if not (getattr(security, "tls_ca_file", None) and getattr(security, "tls_client_cert", None)):
         raise CampaignError(
-            f"--scheduler {scheduler}: no TLS certificates: give --tls-ca-file and --tls-cert (and --tls-key), "
-            "or distributed.comm.tls.ca-file and distributed.comm.tls.client.cert in the Dask configuration"
+            f"{scheduler}: no TLS certificates: give the client's CA file and certificate (and key), "
+            "or distributed.comm.tls.ca-file and distributed.comm.tls.client.cert in the Dask configuration",
+            about="scheduler",
         )
     return security
 
@@ -95,10 +98,10 @@ def dask_client(scheduler: str | None, workers: int | None, tls: Tls | None = No
         except (OSError, TimeoutError) as e:
             hint = ""
             if scheduler.startswith("tls://"):
-                hint = " (is it a TLS scheduler, and are its certificates signed by the --tls-ca-file given?)"
+                hint = " (is it a TLS scheduler, and are its certificates signed by the CA file given?)"
             elif scheduler.startswith("tcp://"):
                 hint = " (a scheduler that wants TLS is reached at tls://)"
-            raise CampaignError(f"--scheduler {scheduler}: cannot connect: {e}{hint}") from None
+            raise CampaignError(f"{scheduler}: cannot connect: {e}{hint}", about="scheduler") from None
         try:
             yield client
         finally:
@@ -124,8 +127,8 @@ def default_chunk_size(n_runs: int, n_workers: int) -> int:
 class Bar:
     """Runs done, runs/s and ETA: a tqdm bar on a terminal, else a line per tenth."""
 
-    def __init__(self, total: int, enabled: bool, say: Callable[..., None]):
-        self.total, self.n, self.say, self.t0 = total, 0, say, time.perf_counter()
+    def __init__(self, total: int, enabled: bool):
+        self.total, self.n, self.t0 = total, 0, time.perf_counter()
         self.bar = None
         self.next_line = max(1, total // 10)
         self.enabled = enabled
@@ -142,7 +145,7 @@ class Bar:
             dt = time.perf_counter() - self.t0
             rate = self.n / dt if dt > 0 else math.inf
             eta = (self.total - self.n) / rate if rate > 0 else math.inf
-            self.say(f"  {self.n}/{self.total} runs, {rate:.3g} runs/s, ETA {eta:.0f} s")
+            log.info(f"  {self.n}/{self.total} runs, {rate:.3g} runs/s, ETA {eta:.0f} s")
             self.next_line = self.n + max(1, self.total // 10)
 
     def close(self) -> None:
@@ -158,10 +161,10 @@ def run(
     chunk_size: int | None = None,
     resume: bool = False,
     progress: bool = True,
-    say: Callable[..., None] = print,
     tls: Tls | None = None,
 ) -> Outcome:
-    """Fly the campaign's missing runs into `out`, then merge the table."""
+    """Fly the campaign's missing runs into `out`, then merge the table (what
+    it does, logged at INFO; a chunk given up, at WARNING)."""
     store = Store(out)
     fmus = fmu_files(c)
     manifest = store.open(c, fmus, resume)
@@ -169,10 +172,10 @@ def run(
         done = store.done()
         todo = [r for r in c.runs() if r.run_id not in done]
         outcome = Outcome(total=c.n_runs, already_done=len(done), ran=0)
-        say(f"{c.name}: {c.n_runs} runs, {len(done)} already in {out}, {len(todo)} to run")
+        log.info(f"{c.name}: {c.n_runs} runs, {len(done)} already in {out}, {len(todo)} to run")
         if todo:
             t0 = time.perf_counter()
-            _fly(c, store, manifest, fmus, todo, outcome, scheduler, workers, chunk_size, progress, say, tls)
+            _fly(c, store, manifest, fmus, todo, outcome, scheduler, workers, chunk_size, progress, tls)
             outcome.wall_s = time.perf_counter() - t0
         store.merge(c)
         return outcome
@@ -201,7 +204,6 @@ def _fly(
     workers: int | None,
     chunk_size: int | None,
     progress: bool,
-    say: Callable[..., None],
     tls: Tls | None,
 ) -> None:
     from distributed import as_completed
@@ -210,7 +212,9 @@ def _fly(
     with dask_client(scheduler, workers, tls) as client:
         outcome.dashboard = client.dashboard_link
         outcome.workers = len(client.scheduler_info(n_workers=-1)["workers"])
-        say(f"dask scheduler {client.scheduler.address}, {outcome.workers} workers; dashboard {client.dashboard_link}")
+        log.info(
+            f"dask scheduler {client.scheduler.address}, {outcome.workers} workers; dashboard {client.dashboard_link}"
+        )
         size = chunk_size or default_chunk_size(len(todo), outcome.workers)
         chunks = [todo[i : i + size] for i in range(0, len(todo), size)]
         store.add_session(
@@ -229,7 +233,7 @@ def _fly(
             task = Chunk(runs, fmus, c.experiment, c.metrics, c.limits, c.traces)
             fut = client.submit(run_chunk, task, blob_future, pure=False, retries=0)
             by_key[fut.key] = (fut, runs)
-        bar = Bar(len(todo), progress, say)
+        bar = Bar(len(todo), progress)
         pending = as_completed([f for f, _ in by_key.values()])
         try:
             for fut in pending:
@@ -238,7 +242,7 @@ def _fly(
                     result = fut.result()
                 except KilledWorker as e:
                     outcome.lost += [r.run_id for r in runs]
-                    say(f"heli-campaign: runs {runs[0].run_id}-{runs[-1].run_id} given up: {e}", file=sys.stderr)
+                    log.warning(f"runs {runs[0].run_id}-{runs[-1].run_id} given up: {e}")
                     continue
                 except Exception as e:
                     raise CampaignError(

@@ -102,7 +102,7 @@ class Store:
         for d in (self.out, self.parts):
             os.makedirs(d, exist_ok=True)
             try:
-                owned_dir(os.path.realpath(d), "--out", closed=0o002)
+                owned_dir(os.path.realpath(d), "output directory", closed=0o002)
             except RunnerError as e:
                 raise CampaignError(str(e)) from None
         self._lock = open(os.path.join(self.out, ".lock"), "w")
@@ -114,30 +114,33 @@ class Store:
         exists = os.path.isfile(self.manifest) and (resume or bool(self.part_files()))
         if exists and not resume:
             raise CampaignError(
-                f"{self.out} already holds a campaign (campaign.json): add --resume to finish it, "
-                "or choose another --out"
+                f"{self.out} already holds a campaign (campaign.json): resume it to finish it, "
+                "or choose another output directory"
             )
         if resume and not os.path.isfile(self.manifest):
-            raise CampaignError(f"--resume: {self.out} holds no campaign.json to resume")
+            raise CampaignError(f"{self.out} holds no campaign.json to resume", about="resume")
         if exists:
             with open(self.manifest) as f:
                 m: dict[str, Any] = json.load(f)
             if m["columns"] != schema(c).names:
                 raise CampaignError(
-                    f"--resume: {self.out} was started by a heli-campaign that wrote other columns "
-                    f"({', '.join(sorted(set(m['columns']) ^ set(schema(c).names)))}): start a new --out"
+                    f"{self.out} was started by a heli-campaign that wrote other columns "
+                    f"({', '.join(sorted(set(m['columns']) ^ set(schema(c).names)))}): start a new output directory",
+                    about="resume",
                 )
             if m["campaign_sha256"] != c.sha256:
                 raise CampaignError(
-                    f"--resume: {c.path} is not the campaign file {self.out} was started with "
-                    f"(SHA-256 {c.sha256[:12]}… against {m['campaign_sha256'][:12]}…)"
+                    f"{c.path} is not the campaign file {self.out} was started with "
+                    f"(SHA-256 {c.sha256[:12]}… against {m['campaign_sha256'][:12]}…)",
+                    about="resume",
                 )
             for f_ in fmus:
                 was = m["fmus"][f_.role]["sha256"]
                 if was != f_.sha256:
                     raise CampaignError(
-                        f"--resume: the {f_.role} FMU changed since the campaign started "
-                        f"(SHA-256 {f_.sha256[:12]}… against {was[:12]}…): start a new --out"
+                        f"the {f_.role} FMU changed since the campaign started "
+                        f"(SHA-256 {f_.sha256[:12]}… against {was[:12]}…): start a new output directory",
+                        about="resume",
                     )
             return m
         sides = c.sides

@@ -10,7 +10,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from ..fmi import Interface
-from .common import add_out, add_quiet, configure_logging, run, say_unless
+from .common import add_out, add_quiet, configure_logging, option, run, say_unless
 
 #: the exit code of a campaign that flew every run, some of them broken
 SOME_BROKEN = 3
@@ -88,11 +88,12 @@ def _run(args: argparse.Namespace, say: Callable[..., Any]) -> int:
     )
     if args.check:
         return 0
-    outcome = engine.run(
-        c, args.out, scheduler=args.scheduler, workers=args.workers, chunk_size=args.chunk_size,
-        tls=engine.Tls(args.tls_ca_file, args.tls_cert, args.tls_key) if args.tls_ca_file else None,
-        resume=args.resume, progress=not args.quiet, say=say,
-    )
+    with option("--scheduler", about="scheduler"), option("--resume", ": ", about="resume"):
+        outcome = engine.run(
+            c, args.out, scheduler=args.scheduler, workers=args.workers, chunk_size=args.chunk_size,
+            tls=engine.Tls(args.tls_ca_file, args.tls_cert, args.tls_key) if args.tls_ca_file else None,
+            resume=args.resume, progress=not args.quiet,
+        )
     import pyarrow.parquet as pq
 
     table = pq.read_table(os.path.join(args.out, "results.parquet"))

@@ -11,6 +11,7 @@ import warnings
 from collections.abc import Callable, Iterator
 from typing import TextIO
 
+from .. import fmu_log
 from ..errors import RunnerError
 
 INTERRUPTED = 130
@@ -51,7 +52,8 @@ def show_warnings() -> None:
 
 def configure_logging(quiet: bool) -> None:
     """The library logs through `logging` (logger `heli_cosim`); a command
-    shows its INFO lines on stdout as they are, warnings and errors on stderr."""
+    shows its INFO lines on stdout as they are (with `quiet` only the FMUs'
+    own messages), warnings and errors on stderr."""
     root = logging.getLogger("heli_cosim")
     root.handlers.clear()
     root.propagate = False
@@ -64,6 +66,7 @@ def configure_logging(quiet: bool) -> None:
     problems.setFormatter(_Lowercase("%(levelname)s: %(message)s"))
     root.addHandler(info)
     root.addHandler(problems)
+    fmu_log.logger.setLevel(logging.INFO)  # the FMU's own reasons, --quiet or not
 
 
 class _Lowercase(logging.Formatter):
@@ -89,11 +92,13 @@ def run(prog: str, body: Callable[[], int], interrupted: Callable[[], str] | Non
 
 
 @contextlib.contextmanager
-def option(flag: str) -> Iterator[None]:
+def option(flag: str, sep: str = " ", about: str | None = None) -> Iterator[None]:
     """A library error raised inside names the option its input came from:
-    `--ssp x.ssp: no such file` for the library's `x.ssp: no such file`."""
+    `--ssp x.ssp: no such file` for the library's `x.ssp: no such file`. With
+    `about`, only an error about that input (RunnerError.about) is named so."""
     try:
         yield
     except RunnerError as e:
-        e.args = (f"{flag} {e}",)
+        if about is None or e.about == about:
+            e.args = (f"{flag}{sep}{e}",)
         raise

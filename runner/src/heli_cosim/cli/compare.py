@@ -10,6 +10,7 @@ import sys
 from collections.abc import Sequence
 
 from ..compare import parameter_sets, write_comparison
+from ..errors import RunnerError
 from ..report.run import FlownRun
 from . import cosim
 from .common import add_out, add_quiet, option, run, say_unless
@@ -48,6 +49,8 @@ def _compare(args: argparse.Namespace, rest: list[str], quiet: list[str]) -> int
     say = say_unless(args.quiet)
     with option("--ssp"):
         sets = args.parameter_set or parameter_sets(args.ssp)
+    if not sets:
+        raise RunnerError(f"--ssp {args.ssp}: no parameter set to compare (fly it with heli-cosim --ssp)")
     flown: list[FlownRun] = []
     for name in sets:
         say(f"== parameter set {name} -> {os.path.join(args.out, name)}/")

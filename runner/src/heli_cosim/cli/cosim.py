@@ -17,7 +17,8 @@ from ..errors import RunnerError
 from ..fmi import FmiVersion, Interface
 from ..instances import prepare
 from ..modelexchange import METHODS
-from .common import add_out, add_quiet, configure_logging, run, say_unless, show_warnings
+from ..parameters import parse_set
+from .common import add_out, add_quiet, configure_logging, option, run, say_unless, show_warnings
 
 if TYPE_CHECKING:
     from ..report import FlownRun
@@ -121,11 +122,13 @@ def _fly(
         for role in ("controller", "plant"):
             if getattr(args, role) is not None:
                 raise RunnerError(f"--{role} and --ssp both name the {role} FMU: give one")
-        system = load_ssp(args.ssp)
+        with option("--ssp"):
+            system = load_ssp(args.ssp)
         exit_stack.callback(system.close)
         args.controller, args.plant = system.fmus["controller"], system.fmus["plant"]
         chosen = args.parameter_set or system.default_set
-        params += system.parameter_set(args.parameter_set)
+        with option("--parameter-set"):
+            params += system.parameter_set(args.parameter_set)
         say(f"ssp:        {args.ssp}, parameter set {chosen or '(none)'}")
     elif args.parameter_set is not None:
         raise RunnerError("--parameter-set selects a parameter set of --ssp FILE: give --ssp")
@@ -133,7 +136,10 @@ def _fly(
         if getattr(args, role) is None:
             setattr(args, role, default)
     for ssv in args.parameters:
-        params += read_ssv(ssv)
+        with option("--parameters"):
+            params += read_ssv(ssv)
+    with option("--set", ": "):
+        parse_set(args.params)  # checked here to name the option; prepare() parses them with the rest
     params += args.params
     controller = load_side(args.controller, "controller")
     plant = load_side(args.plant, "plant")
