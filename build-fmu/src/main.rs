@@ -3,7 +3,8 @@
 //! `binaries/linux64`, `binaries/win64`, `binaries/darwin64` universal) and
 //! `dist/fmi3/<Name>.fmu` (FMI 3.0: `binaries/x86_64-linux`,
 //! `x86_64-windows`, `aarch64-linux`, `x86_64-darwin`, `aarch64-darwin`,
-//! terminalsAndIcons), plus the SSP systems `dist/HeliClosedLoop.ssp`
+//! terminalsAndIcons; the FMI 2.0 archive carries the same file as a
+//! resource, [`terminals_entry`]), plus the SSP systems `dist/HeliClosedLoop.ssp`
 //! (controller + HeliPlant) and `dist/HeliClosedLoopHiFi.ssp` (the same
 //! controller + HeliPlantHiFi), then checks what it wrote.
 //!
@@ -707,12 +708,11 @@ fn check_fmu(
         ));
     }
     entry("documentation/index.html")?;
-    if version == 3
-        && entry("terminalsAndIcons/terminalsAndIcons.xml")? != described.terminals.as_bytes()
-    {
+    if entry(terminals_entry(version))? != described.terminals.as_bytes() {
         return Err(format!(
-            "{}: the archived terminalsAndIcons.xml differs",
-            path.display()
+            "{}: the archived {} differs",
+            path.display(),
+            terminals_entry(version)
         ));
     }
     let mut lines = Vec::new();
@@ -748,6 +748,18 @@ fn check_fmu(
         result?;
     }
     Ok(lines)
+}
+
+/// Where an archive of FMI `version` carries the buses (`heli_bus`, as
+/// FMI 3.0's terminalsAndIcons.xml): FMI 3.0's own place, and for FMI 2.0,
+/// which has no terminals, the same file under `resources/` (FMI 2.0 §2.4:
+/// any files the FMU needs), where the runner reads the connection map.
+fn terminals_entry(version: u8) -> &'static str {
+    if version == 3 {
+        "terminalsAndIcons/terminalsAndIcons.xml"
+    } else {
+        "resources/terminalsAndIcons.xml"
+    }
 }
 
 /// `text` is the checked-in file `rel` below `modelDescription/` (or, with
@@ -830,13 +842,8 @@ fn package(
         let mut entries: Vec<(&str, &[u8])> = vec![
             ("modelDescription.xml", xml.as_bytes()),
             ("documentation/index.html", doc.as_bytes()),
+            (terminals_entry(version), described.terminals.as_bytes()),
         ];
-        if version == 3 {
-            entries.push((
-                "terminalsAndIcons/terminalsAndIcons.xml",
-                described.terminals.as_bytes(),
-            ));
-        }
         for (name, bytes, _) in &binaries {
             entries.push((name.as_str(), bytes));
         }

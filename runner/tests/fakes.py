@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 import os
+import xml.etree.ElementTree as ET
+from pathlib import Path
 from typing import Any
 from xml.sax.saxutils import quoteattr
 
@@ -114,7 +116,37 @@ def write_md(path, model_identifier, variables, n_states=0, stop_time=60.0, step
     os.makedirs(os.path.dirname(str(path)), exist_ok=True)
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
+    write_terminals(path, "resources/terminalsAndIcons.xml", model_identifier, variables)
     return str(path)
+
+
+#: the checked-in terminals build-fmu packages (heli-bus's contract), by model identifier
+TERMINALS = {
+    "heli_controller": "HeliController.terminalsAndIcons.xml",
+    "heli_plant": "HeliPlant.terminalsAndIcons.xml",
+}
+GOLDENS = Path(__file__).resolve().parents[2] / "modelDescription" / "fmi3"
+
+
+def write_terminals(md_path, entry, model_identifier, variables, keep_every_member=False):
+    """Beside the modelDescription.xml, as the archive would hold it at `entry`:
+    the real FMU's terminals (modelDescription/fmi3/*.terminalsAndIcons.xml),
+    without the members the fake lacks unless `keep_every_member`; none for
+    other models."""
+    if model_identifier not in TERMINALS:
+        return
+    root = ET.parse(GOLDENS / TERMINALS[model_identifier]).getroot()
+    names = {v[0] for v in variables}
+    for terminals in root.iterfind("Terminals"):
+        for t in list(terminals):
+            for m in list(t):
+                if m.get("variableName") not in names and not keep_every_member:
+                    t.remove(m)
+            if not len(t):
+                terminals.remove(t)
+    target = Path(md_path).parent.joinpath(*entry.split("/"))
+    target.parent.mkdir(parents=True, exist_ok=True)
+    ET.ElementTree(root).write(target, encoding="UTF-8", xml_declaration=True)
 
 
 #: FMI 2.0's type -> FMI 3.0's
@@ -164,6 +196,7 @@ def write_md3(path, model_identifier, variables, n_states=0, stop_time=60.0, ste
     os.makedirs(os.path.dirname(str(path)), exist_ok=True)
     with open(path, "w") as f:
         f.write("\n".join(lines) + "\n")
+    write_terminals(path, "terminalsAndIcons/terminalsAndIcons.xml", model_identifier, variables)
     return str(path)
 
 

@@ -1,5 +1,6 @@
 """The two FMUs as the runner sees them (role, model description, variable
-maps) and their connections by variable name.
+maps, buses) and their connections by variable name; which connections the
+loop needs, the buses both archives declare say (`contract`).
 
 Everything here works on fmpy ``ModelDescription`` objects of FMI 2.0 or 3.0
 (or anything with ``fmiVersion``, ``modelVariables``, ``guid``,
@@ -11,16 +12,13 @@ so an FMI 3.0 controller flies an FMI 2.0 plant and the reverse.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import Any
 
+from .buses import read_terminals
 from .errors import MissingVariablesError, RunnerError
 from .fmi import FmiVersion, Variable, is_real
-
-#: controller inputs with these prefixes are the external reference, not plant feedback
-REFERENCE_PREFIXES = ("p_ref_", "v_ref_", "a_ref_")
-#: plant inputs that the controller must drive
-PLANT_ACTUATORS = ("T_m", "T_t", "a_s", "b_s")
 
 ROLES = ("controller", "plant")
 
@@ -53,6 +51,13 @@ class Side:
     @property
     def real_outputs(self) -> list[Variable]:
         return self.variables("output")
+
+    @functools.cached_property
+    def terminals(self) -> dict[str, tuple[str, ...]]:
+        """Its buses, terminal name -> member variables, as its archive declares them (`buses`)."""
+        if self.path is None:
+            raise RunnerError(f"the {self.role} model description has no FMU to read its buses from")
+        return read_terminals(self.path, self.fmi_version, self.by_name, f"{self.role} FMU {self.path}")
 
     @property
     def parameters(self) -> dict[str, Variable]:
@@ -131,13 +136,34 @@ class Connections:
             raise MissingVariablesError(self.missing)
 
 
-def is_required_controller_input(name: str) -> bool:
-    """Plant-state feedback: every controller input that is not the external reference."""
-    return not name.startswith(REFERENCE_PREFIXES)
+@dataclass(frozen=True)
+class Contract:
+    """What the two FMUs' buses ask of the loop."""
+
+    #: controller inputs on a bus the plant is no end of (the external reference): not required
+    external: frozenset[str]
+    #: plant inputs the controller must drive (its outputs on a bus both are ends of), in bus order
+    actuators: tuple[str, ...]
+
+
+def contract(controller: Side, plant: Side) -> Contract:
+    """The pair's contract from both FMUs' terminals: a bus both declare
+    connects them (the controller's outputs on it are the plant's required
+    inputs, and the plant's inputs on it too); a bus of the controller's
+    alone comes from outside."""
+    ours, theirs = controller.terminals, plant.terminals
+    external = frozenset(m for name, members in ours.items() if name not in theirs for m in members)
+    actuators: list[str] = []
+    for name in (n for n in ours if n in theirs):
+        for side, members, causality in ((controller, ours[name], "output"), (plant, theirs[name], "input")):
+            actuators += [m for m in members if side.by_name[m].causality == causality and m not in actuators]
+    return Contract(external, tuple(actuators))
 
 
 def build_connections(controller: Side, plant: Side) -> Connections:
-    """Connect controller inputs to same-named plant outputs and vice versa."""
+    """Connect controller inputs to same-named plant outputs and vice versa;
+    `contract` says which of them must be connected."""
+    bus = contract(controller, plant)
     c = Connections()
     plant_out = {v.name: v for v in plant.variables("output", real_only=False)}
     ctrl_out = {v.name: v for v in controller.variables("output", real_only=False)}
@@ -146,7 +172,7 @@ def build_connections(controller: Side, plant: Side) -> Connections:
 
     for vin in controller.variables("input", real_only=False):
         src = plant_out.get(vin.name)
-        required = is_required_controller_input(vin.name)
+        required = vin.name not in bus.external  # plant-state feedback
         if src is not None and is_real(src) and is_real(vin):
             c.to_controller.append((src, vin))
             used_plant_out.add(vin.name)
@@ -169,7 +195,7 @@ def build_connections(controller: Side, plant: Side) -> Connections:
             used_ctrl_out.add(vin.name)
         else:
             c.unconnected_plant_inputs.append(vin)
-            if vin.name in PLANT_ACTUATORS:
+            if vin.name in bus.actuators:
                 why = (
                     "controller has no output of that name"
                     if src is None
@@ -177,7 +203,7 @@ def build_connections(controller: Side, plant: Side) -> Connections:
                 )
                 c.missing.append(("plant", vin.name, why))
     # the actuators must exist on the plant at all
-    for name in PLANT_ACTUATORS:
+    for name in bus.actuators:
         if name not in plant_inputs:
             c.missing.append(("plant", name, "plant has no input of that name (the controller drives it)"))
 
