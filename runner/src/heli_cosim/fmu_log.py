@@ -24,7 +24,7 @@ class FmuLog:
     FMI 2.0: fmpy's C proxy that formats the variadic messages keeps ONE
     Python logger per process, so every instance gets the same logger function
     and its own componentEnvironment (messages of instances created elsewhere,
-    without one, are logged the same way).
+    without one, are printed as fmpy prints them).
     FMI 3.0: the messages are plain strings, no proxy; fmpy hands the FMU a
     NULL instanceEnvironment (FMU3Slave/FMU3Model.instantiate take none), so
     the environment number is bound into the instance's own callback instead."""
@@ -84,7 +84,9 @@ class FmuLog:
         log = FmuLog._by_env.get(env)
         label = STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status)
         text = message.decode("utf-8", errors="replace")
-        if log is None or log.echo:
+        if log is None:
+            print(f"[{label}] {text}")  # an instance fmpy created: as fmpy's own logger prints it
+        elif log.echo:
             logger.info("[%s] %s", label, text)
         if log is not None and status != 0:
             log.problems = (log.problems + [text])[-log.KEEP :]

@@ -58,15 +58,33 @@ def configure_logging(quiet: bool) -> None:
     root.handlers.clear()
     root.propagate = False
     root.setLevel(logging.WARNING if quiet else logging.INFO)
-    info = logging.StreamHandler(sys.stdout)
+    info = _Stream("stdout")
     info.addFilter(lambda r: r.levelno < logging.WARNING)
     info.setFormatter(logging.Formatter("%(message)s"))
-    problems = logging.StreamHandler(sys.stderr)
+    problems = _Stream("stderr")
     problems.setLevel(logging.WARNING)
     problems.setFormatter(_Lowercase("%(levelname)s: %(message)s"))
     root.addHandler(info)
     root.addHandler(problems)
     fmu_log.logger.setLevel(logging.INFO)  # the FMU's own reasons, --quiet or not
+
+
+class _Stream(logging.StreamHandler):
+    """To whatever sys.stdout / sys.stderr is when a record comes (a redirect,
+    a test's capture), as `print` writes, not the stream of when the command began."""
+
+    def __init__(self, name: str):
+        self.name_of_stream = name
+        super().__init__()
+
+    @property
+    def stream(self) -> TextIO:
+        stream: TextIO = getattr(sys, self.name_of_stream)
+        return stream
+
+    @stream.setter
+    def stream(self, value: TextIO) -> None:
+        pass
 
 
 class _Lowercase(logging.Formatter):
