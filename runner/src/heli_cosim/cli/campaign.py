@@ -88,7 +88,7 @@ def _run(args: argparse.Namespace, say: Callable[..., Any]) -> int:
     )
     if args.check:
         return 0
-    with option("--scheduler", about="scheduler"), option("--resume", ": ", about="resume"):
+    with option("--scheduler", " ", about="scheduler"), option("--resume", about="resume"):
         outcome = engine.run(
             c, args.out, scheduler=args.scheduler, workers=args.workers, chunk_size=args.chunk_size,
             tls=engine.Tls(args.tls_ca_file, args.tls_cert, args.tls_key) if args.tls_ca_file else None,

@@ -110,13 +110,14 @@ def run(prog: str, body: Callable[[], int], interrupted: Callable[[], str] | Non
 
 
 @contextlib.contextmanager
-def option(flag: str, sep: str = " ", about: str | None = None) -> Iterator[None]:
-    """A library error raised inside names the option its input came from:
-    `--ssp x.ssp: no such file` for the library's `x.ssp: no such file`. With
-    `about`, only an error about that input (RunnerError.about) is named so."""
+def option(flag: str, sep: str = ": ", about: str | None = None) -> Iterator[None]:
+    """A RunnerError raised inside names `flag` first (`--plant: ...`; with
+    `sep` " ", `--ssp x.ssp: no such file` for the library's `x.ssp: no such
+    file`): the library names the FMU or file, the command the option that
+    gave it. With `about`, only an error about that input (RunnerError.about)."""
     try:
         yield
     except RunnerError as e:
         if about is None or e.about == about:
-            e.args = (f"{flag}{sep}{e}",)
+            e.args = (f"{flag}{sep}{e}", *e.args[1:])
         raise

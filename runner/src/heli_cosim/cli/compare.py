@@ -47,7 +47,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _compare(args: argparse.Namespace, rest: list[str], quiet: list[str]) -> int:
     say = say_unless(args.quiet)
-    with option("--ssp"):
+    with option("--ssp", " "):
         sets = args.parameter_set or parameter_sets(args.ssp)
     if not sets:
         raise RunnerError(f"--ssp {args.ssp}: no parameter set to compare (fly it with heli-cosim --ssp)")

@@ -122,12 +122,12 @@ def _fly(
         for role in ("controller", "plant"):
             if getattr(args, role) is not None:
                 raise RunnerError(f"--{role} and --ssp both name the {role} FMU: give one")
-        with option("--ssp"):
+        with option("--ssp", " "):
             system = load_ssp(args.ssp)
         exit_stack.callback(system.close)
         args.controller, args.plant = system.fmus["controller"], system.fmus["plant"]
         chosen = args.parameter_set or system.default_set
-        with option("--parameter-set"):
+        with option("--parameter-set", " "):
             params += system.parameter_set(args.parameter_set)
         say(f"ssp:        {args.ssp}, parameter set {chosen or '(none)'}")
     elif args.parameter_set is not None:
@@ -136,9 +136,9 @@ def _fly(
         if getattr(args, role) is None:
             setattr(args, role, default)
     for ssv in args.parameters:
-        with option("--parameters"):
+        with option("--parameters", " "):
             params += read_ssv(ssv)
-    with option("--set", ": "):
+    with option("--set"):
         parse_set(args.params)  # checked here to name the option; prepare() parses them with the rest
     params += args.params
     controller = load_side(args.controller, "controller")
