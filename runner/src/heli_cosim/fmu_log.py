@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Callable
 from ctypes import byref
 from typing import Any
+
+#: the FMUs' own messages, `[STATUS] text` at INFO (a command shows them even with --quiet)
+logger = logging.getLogger(__name__)
 
 #: fmi2Status / fmi3Status names, by value (the same in both versions)
 STATUS_NAMES = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
@@ -12,7 +16,7 @@ STATUS_NAMES = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
 
 class FmuLog:
     """The logger callback an instance is created with, of either FMI version:
-    prints each message as fmpy's default logger does (unless `echo` is off)
+    logs each message as fmpy's default logger prints it (unless `echo` is off)
     and keeps the last messages whose status is not OK, so that an error can
     say why. Each FmuLog has its own environment number, by which a message
     finds it.
@@ -80,8 +84,10 @@ class FmuLog:
         log = FmuLog._by_env.get(env)
         label = STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else str(status)
         text = message.decode("utf-8", errors="replace")
-        if log is None or log.echo:
-            print(f"[{label}] {text}")
+        if log is None:
+            print(f"[{label}] {text}")  # an instance fmpy created: as fmpy's own logger prints it
+        elif log.echo:
+            logger.info("[%s] %s", label, text)
         if log is not None and status != 0:
             log.problems = (log.problems + [text])[-log.KEEP :]
 

@@ -3,31 +3,88 @@ library's messages go."""
 
 from __future__ import annotations
 
+import argparse
+import contextlib
 import logging
 import sys
+import warnings
 from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from typing import TextIO
 
+from .. import fmu_log
 from ..errors import RunnerError
 
 INTERRUPTED = 130
 
 
+def add_out(p: argparse.ArgumentParser, default: str | None = "results") -> None:
+    """`--out DIR`: where a command writes its files (required without a default)."""
+    if default is None:
+        p.add_argument("--out", required=True, help="output directory")
+    else:
+        p.add_argument("--out", default=default, help="output directory (default: %(default)s/)")
+
+
+def add_quiet(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--quiet", action="store_true", help="print errors only")
+
+
+def say_unless(quiet: bool) -> Callable[..., None]:
+    """The command's own lines: `print`, or nothing with --quiet."""
+    return (lambda *a, **k: None) if quiet else print
+
+
+def show_warnings() -> None:
+    """A library warning (warnings.warn) reads `warning: message` on stderr."""
+
+    def show(
+        message: Warning | str,
+        category: type[Warning],
+        filename: str,
+        lineno: int,
+        file: TextIO | None = None,
+        line: str | None = None,
+    ) -> None:
+        print(f"warning: {message}", file=sys.stderr)
+
+    warnings.showwarning = show
+
+
 def configure_logging(quiet: bool) -> None:
     """The library logs through `logging` (logger `heli_cosim`); a command
-    shows its INFO lines on stdout as they are, warnings and errors on stderr."""
+    shows its INFO lines on stdout as they are (with `quiet` only the FMUs'
+    own messages), warnings and errors on stderr."""
     root = logging.getLogger("heli_cosim")
     root.handlers.clear()
     root.propagate = False
     root.setLevel(logging.WARNING if quiet else logging.INFO)
-    info = logging.StreamHandler(sys.stdout)
+    info = _Stream("stdout")
     info.addFilter(lambda r: r.levelno < logging.WARNING)
     info.setFormatter(logging.Formatter("%(message)s"))
-    problems = logging.StreamHandler(sys.stderr)
+    problems = _Stream("stderr")
     problems.setLevel(logging.WARNING)
     problems.setFormatter(_Lowercase("%(levelname)s: %(message)s"))
     root.addHandler(info)
     root.addHandler(problems)
+    fmu_log.logger.setLevel(logging.INFO)  # the FMU's own reasons, --quiet or not
+
+
+class _Stream(logging.StreamHandler):
+    """To whatever sys.stdout / sys.stderr is when a record comes (a redirect,
+    a test's capture), as `print` writes, not the stream of when the command began."""
+
+    def __init__(self, name: str):
+        self.name_of_stream = name
+        super().__init__()
+
+    @property
+    def stream(self) -> TextIO:
+        stream: TextIO = getattr(sys, self.name_of_stream)
+        return stream
+
+    @stream.setter
+    def stream(self, value: TextIO) -> None:
+        pass
 
 
 class _Lowercase(logging.Formatter):
@@ -52,12 +109,15 @@ def run(prog: str, body: Callable[[], int], interrupted: Callable[[], str] | Non
         return INTERRUPTED
 
 
-@contextmanager
-def option(flag: str) -> Iterator[None]:
-    """A RunnerError raised inside names `flag` first (`--plant: ...`): the
-    library names the FMU or file, the command the option that gave it."""
+@contextlib.contextmanager
+def option(flag: str, sep: str = ": ", about: str | None = None) -> Iterator[None]:
+    """A RunnerError raised inside names `flag` first (`--plant: ...`; with
+    `sep` " ", `--ssp x.ssp: no such file` for the library's `x.ssp: no such
+    file`): the library names the FMU or file, the command the option that
+    gave it. With `about`, only an error about that input (RunnerError.about)."""
     try:
         yield
     except RunnerError as e:
-        e.args = (f"{flag}: {e}", *e.args[1:])
+        if about is None or e.about == about:
+            e.args = (f"{flag}{sep}{e}", *e.args[1:])
         raise
