@@ -25,6 +25,11 @@ def add_out(p: argparse.ArgumentParser, default: str | None = "results") -> None
         p.add_argument("--out", default=default, help="output directory (default: %(default)s/)")
 
 
+def add_set(p: argparse.ArgumentParser, help: str) -> None:
+    """`--set NAME=VALUE`, repeatable, into `params`."""
+    p.add_argument("--set", dest="params", action="append", default=[], metavar="NAME=VALUE", help=help)
+
+
 def add_quiet(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quiet", action="store_true", help="print errors only")
 

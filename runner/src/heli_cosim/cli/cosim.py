@@ -18,7 +18,7 @@ from ..fmi import FmiVersion, Interface
 from ..instances import prepare
 from ..modelexchange import METHODS
 from ..parameters import parse_set
-from .common import add_out, add_quiet, configure_logging, option, run, say_unless, show_warnings
+from .common import add_out, add_quiet, add_set, configure_logging, option, run, say_unless, show_warnings
 
 if TYPE_CHECKING:
     from ..report import FlownRun
@@ -69,17 +69,14 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         metavar="{0,1,2}",
         help="co-simulation: hand the plant's output derivatives of orders 1..N to the controller as input "
-        "derivatives each step (default: the highest both FMUs declare, the plant's maxOutputDerivativeOrder "
-        "and the controller's canInterpolateInputs; 0: the inputs held over each step)",
+        "derivatives each step, FMI 3.0: the controller's inputs set extrapolated inside its steps "
+        "(intermediate update) (default: the highest both FMUs declare, the plant's maxOutputDerivativeOrder "
+        "and the controller's canInterpolateInputs or providesIntermediateUpdate; 0: the inputs held over each step)",
     )
     p.add_argument("--output-interval", type=float, default=0.01, help="recording interval [s] (default: %(default)s)")
-    p.add_argument(
-        "--set",
-        dest="params",
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help="set a parameter (repeatable); prefix plant. or controller. to target one FMU "
+    add_set(
+        p,
+        "set a parameter (repeatable); prefix plant. or controller. to target one FMU "
         "(an unprefixed name is set in every FMU that declares it)",
     )
     me = p.add_argument_group("model exchange")

@@ -9,6 +9,7 @@ import math
 from ..errors import RunnerError
 from ..parameters import parse_set
 from ..trim import Flight
+from .common import add_set, option
 
 
 def add_flight_options(p: argparse.ArgumentParser) -> None:
@@ -21,14 +22,7 @@ def add_flight_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--forward", type=float, default=None, help="ground speed along the heading [m/s]")
     p.add_argument("--climb", type=float, default=None, help="climb rate [m/s] (z up)")
     p.add_argument("--heading", type=float, default=0.0, help="heading psi [rad] (default: %(default)s)")
-    p.add_argument(
-        "--set",
-        dest="params",
-        action="append",
-        default=[],
-        metavar="NAME=VALUE",
-        help="a plant parameter or input (e.g. flap_tau_scale=1.1, wind_x=3); repeatable",
-    )
+    add_set(p, "a plant parameter or input (e.g. flap_tau_scale=1.1, wind_x=3); repeatable")
 
 
 def flight_of(args: argparse.Namespace) -> Flight:
@@ -54,7 +48,9 @@ def flight_of(args: argparse.Namespace) -> Flight:
 
 def parameters_of(args: argparse.Namespace) -> dict[str, float]:
     out: dict[str, float] = {}
-    for spec in parse_set(args.params):
+    with option("--set"):
+        specs = parse_set(args.params)
+    for spec in specs:
         if spec.target not in (None, "plant"):
             raise RunnerError(f"--set: {spec} is not for the plant")
         try:
