@@ -64,7 +64,7 @@ def test_the_default_order_is_the_highest_both_declare(tmp_path, plant_cs, contr
         with pytest.raises(RunnerError) as e:
             input_derivative_order(setup, default + 1)
         message = str(e.value)
-        assert message.startswith(f"--input-derivatives {default + 1}: ")
+        assert message.startswith(f"order {default + 1}: ")
         # both FMUs' declarations, by file
         assert "maxOutputDerivativeOrder=" in message and "canInterpolateInputs=" in message
         assert f"{setup.controller.path} " in message and f"{setup.plant.path} " in message
@@ -228,7 +228,7 @@ def test_cli_records_the_order_and_names_the_option_when_it_cannot_be_had(tmp_pa
     argv += ["--out", str(tmp_path / "out")]
     assert main(argv + ["--input-derivatives", "1"]) != 0
     err = capsys.readouterr().err
-    assert "--input-derivatives 1: " in err and 'maxOutputDerivativeOrder="1"' in err
+    assert "--input-derivatives: order 1: " in err and 'maxOutputDerivativeOrder="1"' in err
     assert 'canInterpolateInputs="false"' in err
     assert main(argv + ["--input-derivatives", "1", "--interface", "model-exchange"]) != 0
     assert "--input-derivatives applies to --interface co-simulation only" in capsys.readouterr().err

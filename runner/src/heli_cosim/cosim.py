@@ -84,13 +84,13 @@ class TimeGrid:
 MAX_INPUT_DERIVATIVES = 2
 
 
-def input_derivative_order(setup: Setup, requested: int | None = None, option: str = "--input-derivatives") -> int:
+def input_derivative_order(setup: Setup, requested: int | None = None, option: str = "order") -> int:
     """The order of the inputs' extrapolation a Co-Simulation run hands over:
     `requested`, or with None the highest both FMUs declare (the plant's
     maxOutputDerivativeOrder, at most 2, when the controller takes inputs
     inside its steps: FMI 2.0 canInterpolateInputs, FMI 3.0
     providesIntermediateUpdate; else 0). A request beyond what they declare
-    is an error naming `option`."""
+    is an error naming `option` (the command adds its flag)."""
     ctrl, plant = setup.controller, setup.plant
     if requested is not None and not 0 <= requested <= MAX_INPUT_DERIVATIVES:
         raise RunnerError(f"{option} {requested}: the order must be 0 to {MAX_INPUT_DERIVATIVES}")

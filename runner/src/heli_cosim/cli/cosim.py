@@ -155,9 +155,13 @@ def _fly(
     stats: dict[str, Any] = {}
     t_wall = time.perf_counter()
     if interface is Interface.CO_SIMULATION:
-        order = input_derivative_order(setup, args.input_derivatives)
-        if controller.fmi_version is FmiVersion.FMI3 and args.input_derivatives is None:
-            say("note: the controller is FMI 3.0, which has no input derivatives: its inputs are held over each step")
+        with option("--input-derivatives"):
+            order = input_derivative_order(setup, args.input_derivatives)
+        if controller.fmi_version is FmiVersion.FMI3 and args.input_derivatives is None and order == 0:
+            say(
+                "note: the controller is FMI 3.0 without intermediate update (FMI 3.0 has no input derivatives): "
+                "its inputs are held over each step"
+            )
         say(
             f"co-simulation {start:g}..{stop:g} s, step {step:g} s, input derivatives {order}"
             f"{'' if args.input_derivatives is not None else ' (the highest both FMUs declare)'}"
