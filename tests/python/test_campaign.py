@@ -404,6 +404,38 @@ def test_a_campaign_on_the_fmi3_fmus_has_the_fmi2_campaigns_rows(cluster, fmi2_f
         assert {k: row[k] for k in expected} == expected, row["run_id"]
 
 
+FMI3_INTERMEDIATE = """
+    [experiment]
+    stop_time = 3.0
+    step = 0.01
+    input_derivatives = 1
+
+    [parameters]
+    "controller.gamma_f" = [0.02, 1.0]
+"""
+
+
+def test_an_fmi3_campaign_extrapolates_the_inputs_as_heli_cosim_does(cluster, fmi3_fmus, tmp_path):
+    """Input derivatives 1 on the FMI 3.0 pair: each run's controller gets
+    its inputs inside its steps (intermediate update), on a pair reset
+    between runs; every row is heli-cosim's run of the same FMUs, bit for bit."""
+    ctrl, plant = fmi3_fmus["HeliController"], fmi3_fmus["HeliPlant"]
+    path = campaign_file(tmp_path / "fmi3.toml", ctrl, plant, FMI3_INTERMEDIATE)
+    out = tmp_path / "out"
+    rc, _, stderr = finish(campaign([path, "--out", str(out), "--scheduler", cluster.address, "--chunk-size", "2"]))
+    assert rc == 0, stderr
+    rows = pq.read_table(out / "results.parquet").to_pylist()
+    assert [r["status"] for r in rows] == ["ok", "ok"]
+    assert json.loads((out / "campaign.json").read_text())["input_derivatives"] == 1
+    for row in rows:
+        res = tmp_path / f"run{row['run_id']}"
+        args = ["--controller", ctrl, "--plant", plant, "--stop-time", "3", "--step", "0.01",
+                "--input-derivatives", "1", "--set", f"controller.gamma_f={row['controller.gamma_f']}"]
+        assert heli_cosim([*args, "--no-plots", "--quiet", "--out", str(res)]) == 0
+        expected = flat_metrics(json.loads((res / "summary.json").read_text()))
+        assert {k: row[k] for k in expected} == expected, row["run_id"]
+
+
 SHORT = """
     [experiment]
     stop_time = 1.0
