@@ -27,6 +27,9 @@ pub trait Real:
     /// (x dy − y dx)/(x² + y²), finite wherever (x, y) ≠ 0 (num-dual's
     /// goes through y/x, which fails at x = 0).
     fn atan2_of(y: Self, x: Self) -> Self;
+    /// The control law's tanh ([`crate::tanh::tanh`]), for a dual number
+    /// with the derivative (1 − tanh²) dx.
+    fn tanh_of(x: Self) -> Self;
 }
 
 impl Real for f64 {
@@ -41,6 +44,10 @@ impl Real for f64 {
     #[inline(always)]
     fn atan2_of(y: f64, x: f64) -> f64 {
         y.atan2(x)
+    }
+    #[inline(always)]
+    fn tanh_of(x: f64) -> f64 {
+        crate::tanh::tanh(x)
     }
 }
 
@@ -57,6 +64,11 @@ impl Real for Dual64 {
     fn atan2_of(y: Dual64, x: Dual64) -> Dual64 {
         let r2 = x.re * x.re + y.re * y.re;
         Dual64::new(y.re.atan2(x.re), (x.re * y.eps - y.re * x.eps) / r2)
+    }
+    #[inline]
+    fn tanh_of(x: Dual64) -> Dual64 {
+        let t = crate::tanh::tanh(x.re);
+        Dual64::new(t, (1.0 - t * t) * x.eps)
     }
 }
 

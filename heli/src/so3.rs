@@ -3,7 +3,7 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3, Vector4};
 
-use crate::real::Real;
+use crate::real::{Dual64, Real};
 
 /// `x^×`, the skew-symmetric matrix with `x^× y = x × y` (Section 2.1).
 pub fn hat<T: Real>(x: &Vector3<T>) -> Matrix3<T> {
@@ -17,11 +17,11 @@ pub fn exp(w: &Vector3<f64>) -> Matrix3<f64> {
 }
 
 /// `X^∨`, the inverse of [`hat`] applied to the skew part of `x`.
-pub fn vee(x: &Matrix3<f64>) -> Vector3<f64> {
+pub fn vee<T: Real>(x: &Matrix3<T>) -> Vector3<T> {
     Vector3::new(
-        0.5 * (x[(2, 1)] - x[(1, 2)]),
-        0.5 * (x[(0, 2)] - x[(2, 0)]),
-        0.5 * (x[(1, 0)] - x[(0, 1)]),
+        (x[(2, 1)] - x[(1, 2)]) * 0.5,
+        (x[(0, 2)] - x[(2, 0)]) * 0.5,
+        (x[(1, 0)] - x[(0, 1)]) * 0.5,
     )
 }
 
@@ -76,6 +76,24 @@ pub fn nearest_rotation(r: &Matrix3<f64>) -> Option<Matrix3<f64>> {
         }
     }
     Some(x)
+}
+
+/// The rotation `q` (the nearest rotation to `r.re`, or `r.re` itself where
+/// that is a rotation to round-off) moving as the nearest rotation to `r`
+/// moves along `r`'s derivative part dR: the polar factor Q of `r = Q S`
+/// changes by Q ŵ, where `Qᵀ dR − dRᵀ Q = ŵ S + S ŵ = ((tr S) I − S) w`^×
+/// (S symmetric). On SO(3) (S = I) that is the projection of dR onto the
+/// tangent space, Q skew(Qᵀ dR). `None` if (tr S) I − S is singular (S far
+/// from I: `r` near no rotation).
+pub fn nearest_rotation_along(r: &Matrix3<Dual64>, q: &Matrix3<f64>) -> Option<Matrix3<Dual64>> {
+    let value = r.map(|x| x.re);
+    let d_r = r.map(|x| x.eps);
+    let s = q.transpose() * value;
+    let s = 0.5 * (s + s.transpose());
+    let skew = q.transpose() * d_r - d_r.transpose() * q;
+    let w = (Matrix3::identity() * s.trace() - s).try_inverse()? * vee(&skew);
+    let d_q = q * hat(&w);
+    Some(q.zip_map(&d_q, Dual64::new))
 }
 
 /// An attitude quaternion `(w, x, y, z)`: `R = Rz Ry Rx` of any nonzero

@@ -1,15 +1,30 @@
 //! Reference trajectories p_c with analytic ṗ_c and p̈_c.
 
-use nalgebra::Vector3;
+use nalgebra::{Scalar, Vector3};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
+use crate::real::{Dual64, Real};
+
 /// p_c, ṗ_c, p̈_c at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct RefPoint {
-    pub p: Vector3<f64>,
-    pub v: Vector3<f64>,
-    pub a: Vector3<f64>,
+pub struct RefPoint<T: Scalar = f64> {
+    pub p: Vector3<T>,
+    pub v: Vector3<T>,
+    pub a: Vector3<T>,
+}
+
+impl RefPoint {
+    /// This point moving along `direction`: each entry the dual number
+    /// (value, rate).
+    pub fn along(&self, direction: &RefPoint) -> RefPoint<Dual64> {
+        let dual = |a: &Vector3<f64>, b: &Vector3<f64>| a.zip_map(b, Dual64::new);
+        RefPoint {
+            p: dual(&self.p, &direction.p),
+            v: dual(&self.v, &direction.v),
+            a: dual(&self.a, &direction.a),
+        }
+    }
 }
 
 /// End of the lift phase of the paper's reference [s].
@@ -22,19 +37,20 @@ pub const LIFT_END: f64 = 10.0;
 /// event at 10 s, so both branches are evaluated exactly at the switch).
 // Inlined, as are the position terms that read the point: if either were a
 // call, the point would go through memory and be read back at once.
+// (Generic over the time's scalar: a dual time gives ∂/∂t of the law.)
 #[inline(always)]
-pub fn paper_reference(t: f64, figure_eight: bool) -> RefPoint {
-    let e = (-0.3 * t).exp();
-    let z = Vector3::new(10.0 * (1.0 - e), 3.0 * e, -0.9 * e);
+pub fn paper_reference<T: Real>(t: T, figure_eight: bool) -> RefPoint<T> {
+    let e = (t * -0.3).exp();
+    let z = Vector3::new((T::one() - e) * 10.0, e * 3.0, e * -0.9);
     let (x, y) = if figure_eight {
         let w = 2.0 * PI / 23.0;
         let s = t - LIFT_END;
-        let (sw, cw) = (w * s).sin_cos();
+        let (sw, cw) = (s * w).sin_cos();
         // Double angle from the single one: one sin_cos per evaluation.
-        let (s2w, c2w) = (2.0 * sw * cw, (cw - sw) * (cw + sw));
+        let (s2w, c2w) = (sw * 2.0 * cw, (cw - sw) * (cw + sw));
         (
-            Vector3::new(20.0 * (1.0 - cw), 20.0 * w * sw, 20.0 * w * w * cw),
-            Vector3::new(10.0 * s2w, 20.0 * w * c2w, -40.0 * w * w * s2w),
+            Vector3::new((T::one() - cw) * 20.0, sw * (20.0 * w), cw * (20.0 * w * w)),
+            Vector3::new(s2w * 10.0, c2w * (20.0 * w), s2w * (-40.0 * w * w)),
         )
     } else {
         (Vector3::zeros(), Vector3::zeros())
@@ -47,10 +63,11 @@ pub fn paper_reference(t: f64, figure_eight: bool) -> RefPoint {
 }
 
 /// Hover at a fixed point.
-pub fn hover_reference(p: Vector3<f64>) -> RefPoint {
+pub fn hover_reference<T: Real>(p: Vector3<f64>) -> RefPoint<T> {
     RefPoint {
-        p,
-        ..RefPoint::default()
+        p: p.map(T::lift),
+        v: Vector3::zeros(),
+        a: Vector3::zeros(),
     }
 }
 

@@ -4,31 +4,37 @@ use nalgebra::{Matrix3, Vector3};
 
 use crate::error::HeliError;
 use crate::params::Rotor;
+use crate::real::Real;
 
 /// τ_A and τ_B of (9) at thrust T_m.
-pub fn torque_matrices(rotor: &Rotor, t_m: f64) -> (Matrix3<f64>, Vector3<f64>) {
+pub fn torque_matrices<T: Real>(rotor: &Rotor, t_m: T) -> (Matrix3<T>, Vector3<T>) {
     let tau_m = rotor.tau_m(t_m);
+    let c = T::lift;
     let tau_a = Matrix3::new(
-        rotor.h_t,
+        c(rotor.h_t),
         tau_m,
         t_m * rotor.h_m + rotor.l_b,
-        0.0,
+        T::zero(),
         t_m * rotor.h_m + rotor.m_a,
         -tau_m,
-        -rotor.l_t,
-        0.0,
+        c(-rotor.l_t),
+        T::zero(),
         -t_m * rotor.l_m,
     );
-    let tau_b = Vector3::new(0.0, t_m * rotor.l_m, tau_m);
+    let tau_b = Vector3::new(T::zero(), t_m * rotor.l_m, tau_m);
     (tau_a, tau_b)
 }
 
 /// Allocation (38): M = [T_t, a_s, b_s] = τ_A⁻¹ (τ_c - τ_B).
 #[inline(always)]
-pub fn allocate(rotor: &Rotor, t_m: f64, tau_c: &Vector3<f64>) -> Result<Vector3<f64>, HeliError> {
+pub fn allocate<T: Real>(
+    rotor: &Rotor,
+    t_m: T,
+    tau_c: &Vector3<T>,
+) -> Result<Vector3<T>, HeliError> {
     let (tau_a, tau_b) = torque_matrices(rotor, t_m);
-    let det = tau_a.determinant();
-    let scale = tau_a.abs().max().powi(3);
+    let det = tau_a.determinant().value();
+    let scale = tau_a.map(T::value).abs().max().powi(3);
     let well_conditioned = det.abs() > 1e-12 * scale; // false for NaN too
     if !well_conditioned {
         return Err(HeliError::AllocationSingular { det });
@@ -37,7 +43,7 @@ pub fn allocate(rotor: &Rotor, t_m: f64, tau_c: &Vector3<f64>) -> Result<Vector3
         .try_inverse()
         .ok_or(HeliError::AllocationSingular { det })?
         * (tau_c - tau_b);
-    if m.iter().all(|x| x.is_finite()) {
+    if m.iter().all(|x| x.value().is_finite()) {
         Ok(m)
     } else {
         Err(HeliError::NonFinite { what: "allocation" })

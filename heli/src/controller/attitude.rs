@@ -1,31 +1,31 @@
 //! Attitude error (25)–(26), virtual control (27), attitude loop (28) and
 //! its adaptive law (29).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Scalar, Vector3};
 
 use super::command::CommandAttitude;
 use crate::error::HeliError;
 use crate::params::Gains;
+use crate::real::Real;
 use crate::so3::{hat, vee};
-use crate::tanh::tanh;
 
 /// Attitude error (25) and the matrix Ω of (26a).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct AttitudeError {
+pub struct AttitudeError<T: Scalar = f64> {
     /// R_e = R_cᵀ R
-    pub r_e: Matrix3<f64>,
+    pub r_e: Matrix3<T>,
     /// e_R = (R_e - R_eᵀ)^∨ / (2 sqrt(1 + tr R_e))
-    pub e_r: Vector3<f64>,
+    pub e_r: Vector3<T>,
     /// 2 sqrt(1 + tr R_e)
-    pub scale: f64,
+    pub scale: T,
 }
 
-impl AttitudeError {
+impl<T: Real> AttitudeError<T> {
     /// Ω = (tr(R_e) I - R_eᵀ + 2 e_R e_Rᵀ) / (2 sqrt(1 + tr R_e)) of (26a),
     /// computed as ½(q₀ I + e_R^×): e_R is the vector part and q₀ = scale/4
     /// the scalar part of the unit quaternion of R_e, for which the two are
     /// equal. Only the outputs need it (the state derivatives do not).
-    pub fn omega(&self) -> Matrix3<f64> {
+    pub fn omega(&self) -> Matrix3<T> {
         quaternion_rate_matrix(self.scale / 4.0, &self.e_r)
     }
 }
@@ -35,44 +35,49 @@ const TRACE_MARGIN: f64 = 1e-12;
 
 /// Attitude error (25); R = -R_c (tr R_e = -1, ‖e_R‖ = 1) is an error.
 #[inline(always)]
-pub fn attitude_error(r_c: &Matrix3<f64>, r: &Matrix3<f64>) -> Result<AttitudeError, HeliError> {
+pub fn attitude_error<T: Real>(
+    r_c: &Matrix3<T>,
+    r: &Matrix3<T>,
+) -> Result<AttitudeError<T>, HeliError> {
     let r_e = r_c.tr_mul(r);
     let trace = r_e.trace();
-    if !trace.is_finite() {
+    if !trace.value().is_finite() {
         return Err(HeliError::NonFinite { what: "R" });
     }
-    if 1.0 + trace <= TRACE_MARGIN {
-        return Err(HeliError::AttitudeErrorSingular { trace });
+    if 1.0 + trace.value() <= TRACE_MARGIN {
+        return Err(HeliError::AttitudeErrorSingular {
+            trace: trace.value(),
+        });
     }
-    let scale = 2.0 * (1.0 + trace).sqrt();
-    let e_r = vee(&r_e) * (2.0 / scale);
+    let scale = (T::one() + trace).sqrt() * 2.0;
+    let e_r = vee(&r_e) * (T::lift(2.0) / scale);
     Ok(AttitudeError { r_e, e_r, scale })
 }
 
 /// ω_e = ω - R_eᵀ ω_c.
-pub fn angular_velocity_error(
-    err: &AttitudeError,
-    omega: &Vector3<f64>,
-    omega_c: &Vector3<f64>,
-) -> Vector3<f64> {
+pub fn angular_velocity_error<T: Real>(
+    err: &AttitudeError<T>,
+    omega: &Vector3<T>,
+    omega_c: &Vector3<T>,
+) -> Vector3<T> {
     omega - err.r_e.tr_mul(omega_c)
 }
 
 /// ė_R = Ω ω_e (26a).
-pub fn attitude_error_rate(err: &AttitudeError, omega_e: &Vector3<f64>) -> Vector3<f64> {
+pub fn attitude_error_rate<T: Real>(err: &AttitudeError<T>, omega_e: &Vector3<T>) -> Vector3<T> {
     err.omega() * omega_e
 }
 
 /// ½(q₀ I + q^×): Ω of (26a) in terms of the unit quaternion (q₀, q) of R_e.
-fn quaternion_rate_matrix(q0: f64, q: &Vector3<f64>) -> Matrix3<f64> {
-    (q0 * Matrix3::identity() + hat(q)) * 0.5
+fn quaternion_rate_matrix<T: Real>(q0: T, q: &Vector3<T>) -> Matrix3<T> {
+    (Matrix3::identity() * q0 + hat(q)) * T::lift(0.5)
 }
 
 /// Ω̇ along Ṙ_e = R_e ω_e^×: Ω̇ = ½(q̇₀ I + ė_R^×) with ė_R = Ω ω_e and the
 /// quaternion kinematics q̇₀ = -½ e_R·ω_e.
-pub fn omega_matrix_rate(err: &AttitudeError, omega_e: &Vector3<f64>) -> Matrix3<f64> {
+pub fn omega_matrix_rate<T: Real>(err: &AttitudeError<T>, omega_e: &Vector3<T>) -> Matrix3<T> {
     let e_dot = attitude_error_rate(err, omega_e);
-    let q0_dot = -0.5 * err.e_r.dot(omega_e);
+    let q0_dot = err.e_r.dot(omega_e) * -0.5;
     quaternion_rate_matrix(q0_dot, &e_dot)
 }
 
@@ -81,54 +86,59 @@ pub fn omega_matrix_rate(err: &AttitudeError, omega_e: &Vector3<f64>) -> Matrix3
 /// Ω = ½(q₀ I + q^×) and, with q₀² + ‖q‖² = 1,
 /// Ω⁻¹ = 2 (q₀² I + q qᵀ - q₀ q^×)/q₀. q₀ > 0 since `attitude_error` rejects
 /// tr R_e ≈ -1, so no 3×3 inversion (and no failure) is needed.
-pub fn omega_inverse(err: &AttitudeError) -> Matrix3<f64> {
+pub fn omega_inverse<T: Real>(err: &AttitudeError<T>) -> Matrix3<T> {
     let q0 = err.scale / 4.0;
     let q = &err.e_r;
-    (q0 * q0 * Matrix3::identity() + q * q.transpose() - q0 * hat(q)) * (2.0 / q0)
+    (Matrix3::identity() * (q0 * q0) + q * q.transpose() - hat(q) * q0) * (T::lift(2.0) / q0)
 }
 
 /// Ω⁻¹ e_R = 2 e_R / q₀ (q^× q = 0 in the closed form of [`omega_inverse`]).
-fn omega_inverse_e_r(err: &AttitudeError) -> Vector3<f64> {
-    err.e_r * (8.0 / err.scale)
+fn omega_inverse_e_r<T: Real>(err: &AttitudeError<T>) -> Vector3<T> {
+    err.e_r * (T::lift(8.0) / err.scale)
 }
 
 /// Virtual control (27): α_R = -k_R Ω⁻¹ e_R.
-pub fn virtual_control(k_r: f64, err: &AttitudeError) -> Vector3<f64> {
-    -k_r * omega_inverse_e_r(err)
+pub fn virtual_control<T: Real>(k_r: f64, err: &AttitudeError<T>) -> Vector3<T> {
+    omega_inverse_e_r(err) * T::lift(-k_r)
 }
 
 /// α̇_R analytically: -k_R (-Ω⁻¹ Ω̇ Ω⁻¹ e_R + ω_e), using Ω⁻¹ ė_R = ω_e.
 #[inline(always)]
-pub fn virtual_control_rate(k_r: f64, err: &AttitudeError, omega_e: &Vector3<f64>) -> Vector3<f64> {
+pub fn virtual_control_rate<T: Real>(
+    k_r: f64,
+    err: &AttitudeError<T>,
+    omega_e: &Vector3<T>,
+) -> Vector3<T> {
     let omega_dot = omega_matrix_rate(err, omega_e);
     let w = omega_dot * omega_inverse_e_r(err);
-    -k_r * (-(omega_inverse(err) * w) + omega_e)
+    (-(omega_inverse(err) * w) + omega_e) * T::lift(-k_r)
 }
 
 /// Inputs of the attitude loop (28).
-pub struct AttitudeLoopInput<'a> {
+pub struct AttitudeLoopInput<'a, T: Scalar = f64> {
     pub gains: &'a Gains,
     pub j: &'a Vector3<f64>,
-    pub omega: &'a Vector3<f64>,
-    pub err: &'a AttitudeError,
-    pub cmd: &'a CommandAttitude,
-    pub omega_e: &'a Vector3<f64>,
-    pub omega_tilde: &'a Vector3<f64>,
+    pub omega: &'a Vector3<T>,
+    pub err: &'a AttitudeError<T>,
+    pub cmd: &'a CommandAttitude<T>,
+    pub omega_e: &'a Vector3<T>,
+    pub omega_tilde: &'a Vector3<T>,
     /// Tanh(ω̃/ε_τ)
-    pub tanh_omega_tilde: &'a Vector3<f64>,
-    pub alpha_r_dot: &'a Vector3<f64>,
-    pub zeta_hat: &'a Vector3<f64>,
+    pub tanh_omega_tilde: &'a Vector3<T>,
+    pub alpha_r_dot: &'a Vector3<T>,
+    pub zeta_hat: &'a Vector3<T>,
 }
 
 /// Attitude loop control (28).
 #[inline(always)]
-pub fn attitude_loop(a: &AttitudeLoopInput<'_>) -> Vector3<f64> {
-    let j = |x: Vector3<f64>| a.j.component_mul(&x);
+pub fn attitude_loop<T: Real>(a: &AttitudeLoopInput<'_, T>) -> Vector3<T> {
+    let j_t = a.j.map(T::lift);
+    let j = |x: Vector3<T>| j_t.component_mul(&x);
     let r_e_t = a.err.r_e.transpose();
     let e_r = &a.err.e_r;
-    let barrier = a.err.omega().transpose() * e_r * (1.0 / (1.0 - e_r.norm_squared()));
+    let barrier = a.err.omega().transpose() * e_r * (T::one() / (T::one() - e_r.norm_squared()));
     let robust = a.tanh_omega_tilde.component_mul(a.zeta_hat);
-    -a.gains.k_omega * a.omega_tilde + a.omega.cross(&j(*a.omega))
+    a.omega_tilde * T::lift(-a.gains.k_omega) + a.omega.cross(&j(*a.omega))
         - j(a.omega_e.cross(&(r_e_t * a.cmd.omega_c)))
         + j(r_e_t * a.cmd.omega_c_dot)
         + j(*a.alpha_r_dot)
@@ -138,20 +148,20 @@ pub fn attitude_loop(a: &AttitudeLoopInput<'_>) -> Vector3<f64> {
 
 /// Tanh(ω̃/ε_τ) of (28) and (29).
 #[inline(always)]
-pub fn tanh_omega_tilde(gains: &Gains, omega_tilde: &Vector3<f64>) -> Vector3<f64> {
-    (omega_tilde * (1.0 / gains.eps_tau)).map(tanh)
+pub fn tanh_omega_tilde<T: Real>(gains: &Gains, omega_tilde: &Vector3<T>) -> Vector3<T> {
+    (omega_tilde * T::lift(1.0 / gains.eps_tau)).map(T::tanh_of)
 }
 
 /// Adaptive law (29): ς̂̇_i = γ_τ1 [tanh(ω̃_i/ε_τ) ω̃_i - γ_τ2 ς̂_i], with
 /// `tanh_omega_tilde` = Tanh(ω̃/ε_τ).
-pub fn zeta_hat_rate(
+pub fn zeta_hat_rate<T: Real>(
     gains: &Gains,
-    omega_tilde: &Vector3<f64>,
-    tanh_omega_tilde: &Vector3<f64>,
-    zeta_hat: &Vector3<f64>,
-) -> Vector3<f64> {
+    omega_tilde: &Vector3<T>,
+    tanh_omega_tilde: &Vector3<T>,
+    zeta_hat: &Vector3<T>,
+) -> Vector3<T> {
     let tanh_term = tanh_omega_tilde.component_mul(omega_tilde);
-    gains.gamma_tau1 * (tanh_term - gains.gamma_tau2 * zeta_hat)
+    (tanh_term - zeta_hat * T::lift(gains.gamma_tau2)) * T::lift(gains.gamma_tau1)
 }
 
 #[cfg(test)]

@@ -2,9 +2,10 @@
 //! same rotation by Euler's formula (24), and ω_c, ω̇_c from U, U̇, Ü
 //! (Appendix (39)–(48)).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Scalar, Vector3};
 
 use crate::error::HeliError;
+use crate::real::Real;
 use crate::so3::hat;
 
 /// `1 + b_z` below this (U within ~1e-9 rad of the downward axis) counts as
@@ -12,18 +13,20 @@ use crate::so3::hat;
 const L_MARGIN: f64 = 1e-12;
 
 #[inline(always)]
-fn unit_thrust_direction(u: &Vector3<f64>) -> Result<(Vector3<f64>, f64), HeliError> {
+fn unit_thrust_direction<T: Real>(u: &Vector3<T>) -> Result<(Vector3<T>, T), HeliError> {
     let n = u.norm();
-    if !n.is_finite() {
+    if !n.value().is_finite() {
         return Err(HeliError::NonFinite { what: "U" });
     }
-    let undefined = HeliError::CommandAttitudeUndefined { u: [u.x, u.y, u.z] };
-    if n == 0.0 {
-        return Err(undefined);
+    let undefined = || HeliError::CommandAttitudeUndefined {
+        u: [u.x.value(), u.y.value(), u.z.value()],
+    };
+    if n.value() == 0.0 {
+        return Err(undefined());
     }
-    let b = u * (1.0 / n);
-    if 1.0 + b.z <= L_MARGIN {
-        return Err(undefined);
+    let b = u * (T::one() / n);
+    if 1.0 + b.z.value() <= L_MARGIN {
+        return Err(undefined());
     }
     Ok((b, n))
 }
@@ -67,36 +70,36 @@ pub fn command_attitude_euler_formula(u: &Vector3<f64>) -> Result<Matrix3<f64>, 
 
 /// R_c with its angular velocity ω_c (Ṙ_c = R_c ω_c^×) and ω̇_c.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CommandAttitude {
-    pub r_c: Matrix3<f64>,
-    pub omega_c: Vector3<f64>,
-    pub omega_c_dot: Vector3<f64>,
+pub struct CommandAttitude<T: Scalar = f64> {
+    pub r_c: Matrix3<T>,
+    pub omega_c: Vector3<T>,
+    pub omega_c_dot: Vector3<T>,
 }
 
 /// ω_c and ω̇_c from U, U̇, Ü (Appendix (39)–(48)), computed by the exact chain
 /// rule on (21) with b = U/‖U‖ and ḃ of (40): see [`command_attitude_derivatives`].
 #[inline(always)]
-pub fn command_attitude_rates(
-    u: &Vector3<f64>,
-    u_dot: &Vector3<f64>,
-    u_ddot: &Vector3<f64>,
-) -> Result<CommandAttitude, HeliError> {
+pub fn command_attitude_rates<T: Real>(
+    u: &Vector3<T>,
+    u_dot: &Vector3<T>,
+    u_ddot: &Vector3<T>,
+) -> Result<CommandAttitude<T>, HeliError> {
     command_attitude_derivatives(u, u_dot, Some(u_ddot))
 }
 
 /// R_c and ω_c only (`omega_c_dot` left zero): all the internal-state
 /// derivatives need.
 #[inline(always)]
-pub fn command_attitude_velocity(
-    u: &Vector3<f64>,
-    u_dot: &Vector3<f64>,
-) -> Result<CommandAttitude, HeliError> {
+pub fn command_attitude_velocity<T: Real>(
+    u: &Vector3<T>,
+    u_dot: &Vector3<T>,
+) -> Result<CommandAttitude<T>, HeliError> {
     command_attitude_derivatives(u, u_dot, None)
 }
 
 /// R_c(b) of (21) is, entry by entry, b_z, ±b_x, ±b_y or b_z + q/s with
 /// s = 1 + b_z and q one of b_y², b_x², b_x b_y.
-fn command_attitude_entries(bz: f64, bx: f64, by: f64, yy: f64, xx: f64, xy: f64) -> Matrix3<f64> {
+fn command_attitude_entries<T: Real>(bz: T, bx: T, by: T, yy: T, xx: T, xy: T) -> Matrix3<T> {
     Matrix3::new(bz + yy, -xy, bx, -xy, bz + xx, by, -bx, -by, bz)
 }
 
@@ -107,17 +110,17 @@ fn command_attitude_entries(bz: f64, bx: f64, by: f64, yy: f64, xx: f64, xy: f64
 /// derivative of the same three expressions (equal to (R_cᵀ R̈_c)^∨, since
 /// Ṙ_cᵀ Ṙ_c is symmetric); the tests check both against the matrix chain rule.
 #[inline(always)]
-fn command_attitude_derivatives(
-    u: &Vector3<f64>,
-    u_dot: &Vector3<f64>,
-    u_ddot: Option<&Vector3<f64>>,
-) -> Result<CommandAttitude, HeliError> {
+fn command_attitude_derivatives<T: Real>(
+    u: &Vector3<T>,
+    u_dot: &Vector3<T>,
+    u_ddot: Option<&Vector3<T>>,
+) -> Result<CommandAttitude<T>, HeliError> {
     let (b, n) = unit_thrust_direction(u)?;
-    let inv_n = 1.0 / n;
+    let inv_n = T::one() / n;
     // (40): ḃ = (I - b bᵀ) U̇ / ‖U‖.
     let n_dot = b.dot(u_dot);
     let b_dot = (u_dot - b * n_dot) * inv_n;
-    let inv_s = 1.0 / (1.0 + b.z);
+    let inv_s = T::one() / (T::one() + b.z);
     let (bx, by) = (b.x, b.y);
     let q = [by * by, bx * bx, bx * by];
     let r_c = command_attitude_entries(b.z, bx, by, q[0] * inv_s, q[1] * inv_s, q[2] * inv_s);
@@ -137,7 +140,8 @@ fn command_attitude_derivatives(
     // Ṙ_c: the same entries with q/s replaced by (q̇ − q ṡ/s)/s.
     let s_dot = b_dot.z;
     let (dx, dy) = (b_dot.x, b_dot.y);
-    let q_dot = [2.0 * by * dy, 2.0 * bx * dx, dx * by + bx * dy];
+    let two = T::lift(2.0);
+    let q_dot = [two * by * dy, two * bx * dx, dx * by + bx * dy];
     let quotient_dot = |i: usize| (q_dot[i] - q[i] * s_dot * inv_s) * inv_s;
     let r_c_dot = command_attitude_entries(
         s_dot,

@@ -3,14 +3,15 @@
 use nalgebra::Vector3;
 
 use crate::params::Gains;
+use crate::real::Real;
 
 /// Command filter per component: ẋ₁ = x₂, ẋ₂ = -2ζω_n x₂ - ω_n² (x₁ - U).
-pub fn command_filter_accel(
+pub fn command_filter_accel<T: Real>(
     gains: &Gains,
-    x1: &Vector3<f64>,
-    x2: &Vector3<f64>,
-    u: &Vector3<f64>,
-) -> Vector3<f64> {
+    x1: &Vector3<T>,
+    x2: &Vector3<T>,
+    u: &Vector3<T>,
+) -> Vector3<T> {
     let w = gains.filter_omega;
-    -2.0 * gains.filter_zeta * w * x2 - w * w * (x1 - u)
+    x2 * T::lift(-2.0 * gains.filter_zeta * w) - (x1 - u) * T::lift(w * w)
 }

@@ -23,12 +23,13 @@ mod position;
 #[cfg(test)]
 mod test_support;
 
-use nalgebra::{Matrix3, SVector, Vector3};
+use nalgebra::{Matrix3, SVector, Scalar, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::HeliError;
 use crate::integrator::{self, time_eps, Stepper};
 use crate::params::{ControllerParams, ReferenceKind};
+use crate::real::{Dual64, Real};
 use crate::so3;
 use crate::trajectory::{self, RefPoint, LIFT_END};
 
@@ -50,11 +51,24 @@ pub use position::{
 
 /// The measured plant state the controller feeds back.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Measurement {
-    pub p: Vector3<f64>,
-    pub v: Vector3<f64>,
-    pub r: Matrix3<f64>,
-    pub omega: Vector3<f64>,
+pub struct Measurement<T: Scalar = f64> {
+    pub p: Vector3<T>,
+    pub v: Vector3<T>,
+    pub r: Matrix3<T>,
+    pub omega: Vector3<T>,
+}
+
+impl Measurement {
+    /// This measurement moving along `direction`: each entry the dual number
+    /// (value, rate).
+    pub fn along(&self, direction: &Measurement) -> Measurement<Dual64> {
+        Measurement {
+            p: self.p.zip_map(&direction.p, Dual64::new),
+            v: self.v.zip_map(&direction.v, Dual64::new),
+            r: self.r.zip_map(&direction.r, Dual64::new),
+            omega: self.omega.zip_map(&direction.omega, Dual64::new),
+        }
+    }
 }
 
 impl Default for Measurement {
@@ -75,13 +89,13 @@ pub const CONTROLLER_STATES: usize = 12;
 pub type ControllerVector = SVector<f64, CONTROLLER_STATES>;
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct ControllerState {
-    pub sigma_hat: Vector3<f64>,
-    pub zeta_hat: Vector3<f64>,
+pub struct ControllerState<T: Scalar = f64> {
+    pub sigma_hat: Vector3<T>,
+    pub zeta_hat: Vector3<T>,
     /// command filter position (≈ U)
-    pub x1: Vector3<f64>,
+    pub x1: Vector3<T>,
     /// command filter rate (≈ U̇)
-    pub x2: Vector3<f64>,
+    pub x2: Vector3<T>,
 }
 
 integrator::fieldwise_state!(ControllerState {
@@ -109,44 +123,55 @@ impl ControllerState {
             x2: x.fixed_rows::<3>(9).into_owned(),
         }
     }
+
+    /// This state moving along `direction`: each entry the dual number
+    /// (value, rate).
+    pub fn along(&self, direction: &ControllerState) -> ControllerState<Dual64> {
+        ControllerState {
+            sigma_hat: self.sigma_hat.zip_map(&direction.sigma_hat, Dual64::new),
+            zeta_hat: self.zeta_hat.zip_map(&direction.zeta_hat, Dual64::new),
+            x1: self.x1.zip_map(&direction.x1, Dual64::new),
+            x2: self.x2.zip_map(&direction.x2, Dual64::new),
+        }
+    }
 }
 
 /// Everything the controller computes at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ControlOutput {
-    pub t_m: f64,
-    pub t_t: f64,
-    pub a_s: f64,
-    pub b_s: f64,
+pub struct ControlOutput<T: Scalar = f64> {
+    pub t_m: T,
+    pub t_t: T,
+    pub a_s: T,
+    pub b_s: T,
     /// the reference in use
-    pub reference: RefPoint,
-    pub p_e: Vector3<f64>,
-    pub e_r: Vector3<f64>,
-    pub u: Vector3<f64>,
-    pub sigma_hat: Vector3<f64>,
-    pub zeta_hat: Vector3<f64>,
-    pub tau_c: Vector3<f64>,
-    pub omega_c: Vector3<f64>,
+    pub reference: RefPoint<T>,
+    pub p_e: Vector3<T>,
+    pub e_r: Vector3<T>,
+    pub u: Vector3<T>,
+    pub sigma_hat: Vector3<T>,
+    pub zeta_hat: Vector3<T>,
+    pub tau_c: Vector3<T>,
+    pub omega_c: Vector3<T>,
     /// time derivative of the internal state
-    pub state_rate: ControllerState,
+    pub state_rate: ControllerState<T>,
     /// max |RᵀR - I| of the measured R when the law projected it onto the
     /// nearest rotation; 0 when it was a rotation to round-off, used as is
     pub projected_defect: f64,
 }
 
 /// What the state derivatives need: everything up to ω̃.
-struct Kinematics {
-    reference: RefPoint,
-    pos: PositionLoop,
-    x1: Vector3<f64>,
-    x2: Vector3<f64>,
-    x2_dot: Vector3<f64>,
-    cmd: CommandAttitude,
-    err: AttitudeError,
-    omega_e: Vector3<f64>,
-    omega_tilde: Vector3<f64>,
-    tanh_omega_tilde: Vector3<f64>,
-    rate: ControllerState,
+struct Kinematics<T: Scalar> {
+    reference: RefPoint<T>,
+    pos: PositionLoop<T>,
+    x1: Vector3<T>,
+    x2: Vector3<T>,
+    x2_dot: Vector3<T>,
+    cmd: CommandAttitude<T>,
+    err: AttitudeError<T>,
+    omega_e: Vector3<T>,
+    omega_tilde: Vector3<T>,
+    tanh_omega_tilde: Vector3<T>,
+    rate: ControllerState<T>,
 }
 
 /// Up to this max |RᵀR - I| a measured R is a rotation to round-off and is
@@ -233,7 +258,7 @@ impl Controller {
 
     /// The reference in use at `t`; `external` is used for reference 0.
     #[inline(always)]
-    pub fn reference_at(&self, t: f64, external: &RefPoint) -> RefPoint {
+    pub fn reference_at<T: Real>(&self, t: T, external: &RefPoint<T>) -> RefPoint<T> {
         match self.params.reference {
             ReferenceKind::External => *external,
             ReferenceKind::PaperFigureEight => trajectory::paper_reference(t, self.figure_eight),
@@ -266,21 +291,34 @@ impl Controller {
         s
     }
 
+    /// This controller as a step from `t` runs it: its filter armed, where
+    /// it sits ([`Controller::effective_state`]).
+    pub fn armed(&self, t: f64, meas: &Measurement, external: &RefPoint) -> Controller {
+        let mut c = self.clone();
+        c.state = self.effective_state(t, meas, external);
+        c.filter_armed = true;
+        c
+    }
+
     #[inline(always)]
-    fn kinematics(
+    fn kinematics<T: Real>(
         &self,
-        t: f64,
-        x: &ControllerState,
-        meas: &Measurement,
-        external: &RefPoint,
-    ) -> Result<Kinematics, HeliError> {
+        t: T,
+        x: &ControllerState<T>,
+        meas: &Measurement<T>,
+        external: &RefPoint<T>,
+    ) -> Result<Kinematics<T>, HeliError> {
         let reference = self.reference_at(t, external);
         let tracking = self.tracking(&reference, meas);
         self.kinematics_at(reference, &tracking, x, meas, true)
     }
 
     #[inline(always)]
-    fn tracking(&self, reference: &RefPoint, meas: &Measurement) -> PositionTracking {
+    fn tracking<T: Real>(
+        &self,
+        reference: &RefPoint<T>,
+        meas: &Measurement<T>,
+    ) -> PositionTracking<T> {
         position_tracking(
             &self.params.gains,
             self.params.body.g,
@@ -292,28 +330,31 @@ impl Controller {
 
     /// The state rates of an RK4 stage (no ω̇_c, no reference in the result).
     #[inline(always)]
-    fn state_rate_at(
+    fn state_rate_at<T: Real>(
         &self,
-        tracking: &PositionTracking,
-        x: &ControllerState,
-        meas: &Measurement,
-    ) -> Result<ControllerState, HeliError> {
-        Ok(self
-            .kinematics_at(RefPoint::default(), tracking, x, meas, false)?
-            .rate)
+        tracking: &PositionTracking<T>,
+        x: &ControllerState<T>,
+        meas: &Measurement<T>,
+    ) -> Result<ControllerState<T>, HeliError> {
+        let unused = RefPoint {
+            p: Vector3::zeros(),
+            v: Vector3::zeros(),
+            a: Vector3::zeros(),
+        };
+        Ok(self.kinematics_at(unused, tracking, x, meas, false)?.rate)
     }
 
     /// Everything up to ω̃ and the state rates; ω̇_c only if `with_omega_c_dot`
     /// (the outputs need it, the state derivatives do not).
     #[inline(always)]
-    fn kinematics_at(
+    fn kinematics_at<T: Real>(
         &self,
-        reference: RefPoint,
-        tracking: &PositionTracking,
-        x: &ControllerState,
-        meas: &Measurement,
+        reference: RefPoint<T>,
+        tracking: &PositionTracking<T>,
+        x: &ControllerState<T>,
+        meas: &Measurement<T>,
         with_omega_c_dot: bool,
-    ) -> Result<Kinematics, HeliError> {
+    ) -> Result<Kinematics<T>, HeliError> {
         let gains = &self.params.gains;
         let pos = tracking.with_sigma_hat(&x.sigma_hat);
         let (x1, x2) = if self.filter_armed {
@@ -381,8 +422,52 @@ impl Controller {
         if !is_rotation(&meas.r) {
             return self.evaluate_projected(t, meas, external);
         }
-        let x = self.state;
-        let k = self.kinematics(t, &x, meas, external)?;
+        self.law(t, &self.state, meas, external)
+    }
+
+    /// [`Controller::evaluate`] with every input, state and the time moving
+    /// along their dual parts: the outputs' dual parts are their directional
+    /// derivative (forward mode, exact). The measured R is used as
+    /// `evaluate` uses it (as it is, or its nearest rotation), moving as
+    /// that rotation moves.
+    pub fn evaluate_along(
+        &self,
+        t: Dual64,
+        x: &ControllerState<Dual64>,
+        meas: &Measurement<Dual64>,
+        external: &RefPoint<Dual64>,
+    ) -> Result<ControlOutput<Dual64>, HeliError> {
+        let value = meas.r.map(|x| x.re);
+        let (rotation, defect) = if is_rotation(&value) {
+            (value, 0.0)
+        } else {
+            let (projected, defect) = projected(&Measurement {
+                p: Vector3::zeros(),
+                v: Vector3::zeros(),
+                r: value,
+                omega: Vector3::zeros(),
+            })?;
+            (projected.r, defect)
+        };
+        let r = so3::nearest_rotation_along(&meas.r, &rotation).ok_or(HeliError::NotProper {
+            determinant: value.determinant(),
+        })?;
+        let mut out = self.law(t, x, &Measurement { r, ..*meas }, external)?;
+        out.projected_defect = defect;
+        Ok(out)
+    }
+
+    /// The full law at `t` from the internal state `x` (the measured R a
+    /// rotation).
+    #[inline(always)]
+    fn law<T: Real>(
+        &self,
+        t: T,
+        x: &ControllerState<T>,
+        meas: &Measurement<T>,
+        external: &RefPoint<T>,
+    ) -> Result<ControlOutput<T>, HeliError> {
+        let k = self.kinematics(t, x, meas, external)?;
         let gains = &self.params.gains;
         let alpha_r_dot = virtual_control_rate(gains.k_r, &k.err, &k.omega_e);
         let tau_c = attitude_loop(&AttitudeLoopInput {
