@@ -476,17 +476,32 @@ pub struct DerivativeRequest {
     pub names: [&'static str; 4],
 }
 
-/// The directional derivative of the unknowns along the seed over the knowns.
-pub unsafe fn get_directional_derivative<M: Model>(
+/// Which derivative a [`DerivativeRequest`] asks for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Derivative {
+    /// The Jacobian times the seed: one seed per known, one result per unknown.
+    Directional,
+    /// The transposed Jacobian times the seed: one seed per unknown, one
+    /// result per known.
+    Adjoint,
+}
+
+/// The directional or adjoint derivative of the unknowns over the knowns.
+pub unsafe fn get_derivative<M: Model>(
     c: Handle,
     f: &'static str,
+    which: Derivative,
     r: DerivativeRequest,
 ) -> Status {
+    let (n_seed, n_sensitivity, seed_of, sensitivity_of) = match which {
+        Derivative::Directional => (r.n_knowns, r.n_unknowns, "nKnowns", "nUnknowns"),
+        Derivative::Adjoint => (r.n_unknowns, r.n_knowns, "nUnknowns", "nKnowns"),
+    };
     let body = |inst: &mut Instance<M>| {
-        if r.n_seed != r.n_knowns || r.n_sensitivity != r.n_unknowns {
+        if r.n_seed != n_seed || r.n_sensitivity != n_sensitivity {
             return inst.error(format_args!(
-                "{f}: nSeed ({}) must be nKnowns ({}) and nSensitivity ({}) nUnknowns ({})",
-                r.n_seed, r.n_knowns, r.n_sensitivity, r.n_unknowns
+                "{f}: nSeed ({}) must be {seed_of} ({n_seed}) and nSensitivity ({}) {sensitivity_of} ({n_sensitivity})",
+                r.n_seed, r.n_sensitivity
             ));
         }
         let [unknowns_arg, knowns_arg, seed_arg, sensitivity_arg] = r.names;
@@ -499,15 +514,22 @@ pub unsafe fn get_directional_derivative<M: Model>(
         let Some(knowns) = (unsafe { slice(r.knowns, r.n_knowns) }) else {
             return null_arg(inst, f, knowns_arg);
         };
-        // SAFETY: as above (one seed per known).
-        let Some(seed) = (unsafe { slice(r.seed, r.n_knowns) }) else {
+        // SAFETY: as above (a seed per known, adjoint: per unknown).
+        let Some(seed) = (unsafe { slice(r.seed, n_seed) }) else {
             return null_arg(inst, f, seed_arg);
         };
-        // SAFETY: as above (one result per unknown), writable.
-        let Some(sensitivity) = (unsafe { slice_mut(r.sensitivity, r.n_unknowns) }) else {
+        // SAFETY: as above (a result per unknown, adjoint: per known), writable.
+        let Some(sensitivity) = (unsafe { slice_mut(r.sensitivity, n_sensitivity) }) else {
             return null_arg(inst, f, sensitivity_arg);
         };
-        inst.get_directional_derivative(f, unknowns, knowns, seed, sensitivity)
+        match which {
+            Derivative::Directional => {
+                inst.get_directional_derivative(f, unknowns, knowns, seed, sensitivity)
+            }
+            Derivative::Adjoint => {
+                inst.get_adjoint_derivative(f, unknowns, knowns, seed, sensitivity)
+            }
+        }
     };
     // SAFETY: forwarded module contract.
     unsafe { call::<M>(c, Allowed::both(f, mask::GET), body) }

@@ -31,8 +31,11 @@ pub mod xml;
 pub use instance::Instance;
 pub use machine::{FmuType, State};
 pub use model::{
-    spread_seed, DefaultExperiment, InputSource, Model, ModelError, ModelInfo, Terminal,
+    spread_seed, DefaultExperiment, InputSource, Model, ModelError, ModelInfo, ModelMessage,
+    Terminal,
 };
 pub use status::Status;
 pub use table::guid;
-pub use variable::{Causality, Initial, Kind, ValueReference, VarType, Variability, Variable};
+pub use variable::{
+    Causality, DependencyKind, Initial, Kind, ValueReference, VarType, Variability, Variable,
+};

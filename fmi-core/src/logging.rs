@@ -24,15 +24,17 @@ pub enum Category {
     StatusDiscard = 2,
     Events = 3,
     Calls = 4,
+    Inputs = 5,
 }
 
 impl Category {
-    pub const ALL: [Category; 5] = [
+    pub const ALL: [Category; 6] = [
         Category::StatusError,
         Category::StatusWarning,
         Category::StatusDiscard,
         Category::Events,
         Category::Calls,
+        Category::Inputs,
     ];
 
     /// The name in `<LogCategories>` and in logger calls.
@@ -43,6 +45,7 @@ impl Category {
             Category::StatusDiscard => "logStatusDiscard",
             Category::Events => "logEvents",
             Category::Calls => "logCalls",
+            Category::Inputs => "logInputs",
         }
     }
 
@@ -53,6 +56,7 @@ impl Category {
             Category::StatusDiscard => "Calls that return fmi2Discard",
             Category::Events => "Mode changes and events",
             Category::Calls => "Every FMI function call",
+            Category::Inputs => "Inputs the model corrected before using them (status OK)",
         }
     }
 
@@ -63,6 +67,7 @@ impl Category {
             Category::StatusDiscard => c"logStatusDiscard",
             Category::Events => c"logEvents",
             Category::Calls => c"logCalls",
+            Category::Inputs => c"logInputs",
         }
     }
 
@@ -75,7 +80,7 @@ impl Category {
     }
 }
 
-const ALL_CATEGORIES: u8 = 0b1_1111;
+const ALL_CATEGORIES: u8 = 0b11_1111;
 
 /// One instance's connection to the master's logger.
 pub struct Logger {

@@ -247,6 +247,25 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
             "directional derivatives are not provided".into(),
         ))
     }
+    /// The adjoint derivative `out[j] = Σ_i seed[i] · ∂unknowns[i]/∂knowns[j]`
+    /// (one seed per unknown, one result per known), checked by the layer
+    /// as [`Model::directional_derivative`]. Default: from the directional
+    /// derivative along each known in turn, so the two agree to the
+    /// rounding of the sum.
+    fn adjoint_derivative(
+        &mut self,
+        unknowns: &[ValueReference],
+        knowns: &[ValueReference],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let mut column = vec![0.0; unknowns.len()];
+        for (&known, o) in knowns.iter().zip(out.iter_mut()) {
+            self.directional_derivative(unknowns, &[known], &[1.0], &mut column)?;
+            *o = seed.iter().zip(&column).map(|(s, c)| s * c).sum();
+        }
+        Ok(())
+    }
     /// Co-Simulation: the `orders[i]`-th time derivative of the output
     /// `vrs[i]` into `out[i]`, at the current time and states, inputs held.
     /// The layer has checked that each is a Real output and each order in
@@ -278,13 +297,26 @@ pub trait Model: Clone + Send + serde::Serialize + serde::de::DeserializeOwned +
             "input derivatives are not taken".into(),
         ))
     }
-    /// A warning the last call raised (the model computed on but something is
-    /// not quite right), taken by the layer: it logs it and returns the
-    /// warning status. Default: never.
+    /// What the last call has to say beside its result, taken by the layer:
+    /// a warning it logs and returns the warning status for, or a note on
+    /// a corrected input it logs (category logInputs) with the status
+    /// unchanged. Default: never.
     #[inline(always)]
-    fn take_warning(&mut self) -> Option<String> {
+    fn take_message(&mut self) -> Option<ModelMessage> {
         None
     }
+}
+
+/// A model's word on a call that succeeded ([`Model::take_message`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelMessage {
+    /// The model computed on but something is not quite right: the call
+    /// returns the warning status.
+    Warning(String),
+    /// The model corrected an input within what it takes as is (e.g. a
+    /// measured rotation off SO(3) by round-off or a master's difference
+    /// quotient): the call's status stands.
+    Corrected(String),
 }
 
 /// Where a model's Real inputs inside a Co-Simulation step come from

@@ -5,7 +5,8 @@ use crate::machine::settable_states;
 use crate::model::Model;
 use crate::units;
 use crate::variable::{
-    value_reference_collision, Causality, Initial, ValueReference, VarType, Variability, Variable,
+    value_reference_collision, Causality, DependencyKind, Initial, ValueReference, VarType,
+    Variability, Variable,
 };
 
 /// True if the table is strictly sorted by value reference (then look-ups use
@@ -203,6 +204,21 @@ pub fn dependencies(vars: &[Variable], v: &Variable) -> Result<Vec<usize>, Strin
     Ok(out)
 }
 
+/// The kind of the dependency of `v` on the known row `known` (one of
+/// [`dependencies`]): the kind its [`Variable::dependency_kinds`] give the
+/// known's name or group, [`DependencyKind::Constant`] for an output that
+/// is a state on itself, else [`DependencyKind::Dependent`].
+pub fn dependency_kind(vars: &[Variable], v: &Variable, known: usize) -> DependencyKind {
+    let w = &vars[known];
+    if is_state_output(vars, v) && w.name == v.name {
+        return DependencyKind::Constant;
+    }
+    v.dependency_kinds
+        .iter()
+        .find(|(entry, _)| w.name == *entry || w.group == *entry)
+        .map_or(DependencyKind::Dependent, |&(_, kind)| kind)
+}
+
 /// Whether `v` is a known of Initialization Mode the dependencies of
 /// initial unknowns may name: an input, a variable with initial exact (a
 /// parameter) or the independent variable (FMI 2.0 section 2.2.8, FMI 3.0
@@ -382,6 +398,13 @@ pub fn problems<M: Model>() -> Vec<String> {
         }
         if let Err(e) = dependencies(vars, v) {
             p(e);
+        }
+        for (entry, _) in v.dependency_kinds {
+            if !v.depends_on.contains(entry) {
+                p(format!(
+                    "dependency_kinds names '{entry}', which depends_on does not list"
+                ));
+            }
         }
         if v.initial_depends_on.is_some() && !initial_unknowns(vars).contains(&i) {
             p("initial_depends_on is only written for initial unknowns".into());

@@ -41,6 +41,30 @@ pub enum Initial {
     Calculated,
 }
 
+/// How a known enters an unknown (FMI `dependenciesKind`): with no
+/// particular structure, or linearly with a factor that is a constant or a
+/// fixed parameter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DependencyKind {
+    /// f(v): no particular structure (the standard's default).
+    Dependent,
+    /// c v with c a constant.
+    Constant,
+    /// p v with p a function of fixed parameters only.
+    Fixed,
+}
+
+impl DependencyKind {
+    /// The attribute value of the model description (FMI 2.0 and 3.0).
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            DependencyKind::Dependent => "dependent",
+            DependencyKind::Constant => "constant",
+            DependencyKind::Fixed => "fixed",
+        }
+    }
+}
+
 /// What a declared row is; [`crate::variables!`] takes it from the group.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
@@ -88,6 +112,12 @@ pub struct Variable {
     /// in the order given). An output that is a continuous state depends on
     /// itself, which needs no entry.
     pub depends_on: &'static [&'static str],
+    /// The kinds of the dependencies that are not
+    /// [`DependencyKind::Dependent`], each entry a dependency group or a
+    /// variable name of [`Variable::depends_on`] with its kind. An output
+    /// that is a continuous state depends on itself with the kind
+    /// [`DependencyKind::Constant`], which needs no entry.
+    pub dependency_kinds: &'static [(&'static str, DependencyKind)],
     /// For an initial unknown: the knowns of Initialization Mode its value
     /// there depends on (inputs, parameters and other variables with
     /// initial exact, the independent variable), each entry a dependency
@@ -116,6 +146,7 @@ impl Variable {
         group: "",
         derivative_of: None,
         depends_on: &[],
+        dependency_kinds: &[],
         initial_depends_on: None,
         terminal: "",
     };
@@ -406,15 +437,17 @@ macro_rules! table {
 /// `T` is a dual number. Rows:
 ///
 /// ```text
-/// VR "name" "unit" "description" [in "group"] [bus "terminal"] [deps(EXPR)] [init(EXPR)] => PLACE;   Real
+/// VR "name" "unit" "description" [in "group"] [bus "terminal"] [deps(EXPR)] [kinds(EXPR)] [init(EXPR)] => PLACE;   Real
 /// VR "name" int(MIN, MAX) "description" => STORED_TYPE: PLACE;          Integer parameter
-/// VR der("state") "unit" deps(EXPR) => PLACE;                           derivative of a state
+/// VR der("state") "unit" deps(EXPR) [kinds(EXPR)] => PLACE;             derivative of a state
 /// ```
 ///
 /// `in "group"` tags a known (input or state) for the `deps(...)` of
 /// unknowns; `bus "terminal"` makes the variable a member of that terminal
 /// (see [`crate::model::Terminal`]); `deps` is a `&[&str]` of group or
-/// variable names (see [`Variable::depends_on`]); `init` likewise names
+/// variable names (see [`Variable::depends_on`]); `kinds` is a
+/// `&[(&str, DependencyKind)]` of those that enter linearly (see
+/// [`Variable::dependency_kinds`]); `init` likewise names
 /// what an initial unknown depends on in Initialization Mode (see
 /// [`Variable::initial_depends_on`]; without it, every known). The unit
 /// `""` is none. A `parameter` or `input` group has one owner argument
@@ -453,10 +486,11 @@ macro_rules! variables {
     };
     // The derivative of a state.
     (@rows $hdr:tt [$($row:tt)*] [$($real:tt)*] [$($int:tt)*]
-        $vr:literal der($of:literal) $unit:literal deps($deps:expr) => $place:expr ; $($rest:tt)*
+        $vr:literal der($of:literal) $unit:literal deps($deps:expr) $(kinds($kinds:expr))?
+        => $place:expr ; $($rest:tt)*
     ) => {
         $crate::variables!(@rows $hdr
-            [$($row)* (der $vr $of $unit, $deps)]
+            [$($row)* (der $vr $of $unit, $deps, [$($kinds)?])]
             [$($real)* ($vr $place)]
             [$($int)*]
             $($rest)*);
@@ -464,11 +498,12 @@ macro_rules! variables {
     // A Real variable.
     (@rows $hdr:tt [$($row:tt)*] [$($real:tt)*] [$($int:tt)*]
         $vr:literal $name:literal $unit:literal $desc:literal
-        $(in $dgroup:literal)? $(bus $bus:literal)? $(deps($deps:expr))? $(init($init:expr))?
+        $(in $dgroup:literal)? $(bus $bus:literal)? $(deps($deps:expr))? $(kinds($kinds:expr))?
+        $(init($init:expr))?
         => $place:expr ; $($rest:tt)*
     ) => {
         $crate::variables!(@rows $hdr
-            [$($row)* (real $vr $name $unit $desc [$($dgroup)?] [$($bus)?] [$($deps)?] [$($init)?])]
+            [$($row)* (real $vr $name $unit $desc [$($dgroup)?] [$($bus)?] [$($deps)?] [$($kinds)?] [$($init)?])]
             [$($real)* ($vr $place)]
             [$($int)*]
             $($rest)*);
@@ -517,21 +552,25 @@ macro_rules! variables {
     (@variable $kind:ident (int $vr:literal $name:literal $min:expr, $max:expr, $desc:literal)) => {
         $crate::Variable::integer_parameter($vr, $name, $min, $max, $desc)
     };
-    (@variable $kind:ident (der $vr:literal $of:literal $unit:literal, $deps:expr)) => {
-        $crate::Variable::derivative(
-            $vr,
-            concat!("der(", $of, ")"),
-            $of,
-            $unit,
-            concat!("derivative of ", $of),
-            $deps,
-        )
+    (@variable $kind:ident (der $vr:literal $of:literal $unit:literal, $deps:expr, [$($kinds:expr)?])) => {
+        $crate::Variable {
+            dependency_kinds: $crate::variables!(@deps $($kinds)?),
+            ..$crate::Variable::derivative(
+                $vr,
+                concat!("der(", $of, ")"),
+                $of,
+                $unit,
+                concat!("derivative of ", $of),
+                $deps,
+            )
+        }
     };
     (@variable $kind:ident
-        (real $vr:literal $name:literal $unit:literal $desc:literal [$($dgroup:literal)?] [$($bus:literal)?] [$($deps:expr)?] [$($init:expr)?])
+        (real $vr:literal $name:literal $unit:literal $desc:literal [$($dgroup:literal)?] [$($bus:literal)?] [$($deps:expr)?] [$($kinds:expr)?] [$($init:expr)?])
     ) => {
         $crate::Variable {
             terminal: $crate::variables!(@group $($bus)?),
+            dependency_kinds: $crate::variables!(@deps $($kinds)?),
             initial_depends_on: $crate::variables!(@init $($init)?),
             ..$crate::Variable::declared(
                 $crate::variables!(@kind $kind),

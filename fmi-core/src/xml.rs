@@ -7,7 +7,7 @@ use crate::logging::Category;
 use crate::model::{Model, ModelInfo};
 use crate::table;
 use crate::units::{self, Unit};
-use crate::variable::{Causality, Initial, Variability, Variable};
+use crate::variable::{Causality, DependencyKind, Initial, Variability, Variable};
 
 /// The XML name of a causality (the same in FMI 2.0 and 3.0).
 pub fn causality(c: Causality) -> &'static str {
@@ -157,6 +157,33 @@ pub fn sorted_dependencies(vars: &[Variable], v: &Variable) -> Vec<usize> {
     idx.sort_unstable();
     idx.dedup();
     idx
+}
+
+/// The ModelStructure attributes of the unknown `v` with a leading space:
+/// `dependencies`, each known written by `label` (FMI 2.0: its 1-based
+/// index, FMI 3.0: its value reference), sorted and without repeats, and
+/// `dependenciesKind` where a dependency is of another kind than
+/// "dependent" (the standard's default).
+///
+/// # Panics
+/// If an entry names no known (`table::problems` reports it first).
+pub fn dependencies_attributes(
+    vars: &[Variable],
+    v: &Variable,
+    label: impl Fn(usize) -> String,
+) -> String {
+    let idx = sorted_dependencies(vars, v);
+    let list: Vec<String> = idx.iter().map(|&i| label(i)).collect();
+    let kinds: Vec<DependencyKind> = idx
+        .iter()
+        .map(|&i| table::dependency_kind(vars, v, i))
+        .collect();
+    let mut out = format!(r#" dependencies="{}""#, list.join(" "));
+    if kinds.iter().any(|&k| k != DependencyKind::Dependent) {
+        let kinds: Vec<&str> = kinds.iter().map(|k| k.as_str()).collect();
+        out.push_str(&format!(r#" dependenciesKind="{}""#, kinds.join(" ")));
+    }
+    out
 }
 
 /// The CoSimulation attribute `maxOutputDerivativeOrder` of `M` (both

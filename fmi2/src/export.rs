@@ -17,7 +17,9 @@ use std::ffi::{c_char, CStr, CString};
 use std::panic::catch_unwind;
 use std::ptr;
 
-use fmi_core::entry::{self, DerivativeArrays, DerivativeRequest, TokenNames, ValueArgs};
+use fmi_core::entry::{
+    self, Derivative, DerivativeArrays, DerivativeRequest, TokenNames, ValueArgs,
+};
 use fmi_core::guard::{self, null_arg, out};
 use fmi_core::logging::{c_message, Category, LogSink};
 use fmi_core::machine::{mask, Allowed, FmuType};
@@ -336,7 +338,7 @@ pub unsafe fn fmi2GetDirectionalDerivative<M: Model>(
     };
     let f = "fmi2GetDirectionalDerivative";
     // SAFETY: forwarded module contract.
-    unsafe { entry::get_directional_derivative::<M>(c, f, request) as _ }
+    unsafe { entry::get_derivative::<M>(c, f, Derivative::Directional, request) as _ }
 }
 
 // ---- Model Exchange --------------------------------------------------------

@@ -3,9 +3,8 @@
 use std::fmt::Write;
 
 use fmi_core::xml::{
-    base_unit_attributes, checked_variables, common_attributes, esc,
-    log_categories_and_default_experiment, max_output_derivative_order, num, sorted_dependencies,
-    used_units,
+    base_unit_attributes, checked_variables, common_attributes, dependencies_attributes, esc,
+    log_categories_and_default_experiment, max_output_derivative_order, num, used_units,
 };
 use fmi_core::{table, Causality, Model, VarType, Variable};
 
@@ -17,13 +16,10 @@ fn index_of(vars: &[Variable], name: &str) -> usize {
         .expect("a variable of the table")
 }
 
-/// The ModelStructure `dependencies` attribute of `v`: 1-based indices.
+/// The ModelStructure `dependencies` (1-based indices) and
+/// `dependenciesKind` attributes of `v`.
 fn deps(vars: &[Variable], v: &Variable) -> String {
-    sorted_dependencies(vars, v)
-        .iter()
-        .map(|i| (i + 1).to_string())
-        .collect::<Vec<_>>()
-        .join(" ")
+    dependencies_attributes(vars, v, |i| (i + 1).to_string())
 }
 
 /// The FMI 2.0 modelDescription.xml of `M`.
@@ -118,12 +114,7 @@ pub fn model_description<M: Model>() -> String {
     if !outputs.is_empty() {
         let _ = writeln!(w, "    <Outputs>");
         for (i, v) in outputs {
-            let _ = writeln!(
-                w,
-                r#"      <Unknown index="{}" dependencies="{}"/>"#,
-                i + 1,
-                deps(vars, v)
-            );
+            let _ = writeln!(w, r#"      <Unknown index="{}"{}/>"#, i + 1, deps(vars, v));
         }
         let _ = writeln!(w, "    </Outputs>");
     }
@@ -135,12 +126,7 @@ pub fn model_description<M: Model>() -> String {
     if !ders.is_empty() {
         let _ = writeln!(w, "    <Derivatives>");
         for (i, v) in ders {
-            let _ = writeln!(
-                w,
-                r#"      <Unknown index="{}" dependencies="{}"/>"#,
-                i + 1,
-                deps(vars, v)
-            );
+            let _ = writeln!(w, r#"      <Unknown index="{}"{}/>"#, i + 1, deps(vars, v));
         }
         let _ = writeln!(w, "    </Derivatives>");
     }

@@ -21,7 +21,7 @@ use std::panic::catch_unwind;
 use std::ptr;
 
 use fmi_core::entry::{
-    self, DerivativeArrays, DerivativeRequest, Intermediate, TokenNames, ValueArgs,
+    self, Derivative, DerivativeArrays, DerivativeRequest, Intermediate, TokenNames, ValueArgs,
 };
 use fmi_core::guard::{self, null_arg, out};
 use fmi_core::intermediate::IntermediateUpdate;
@@ -425,7 +425,7 @@ no_such_type! {
 }
 
 /// The functions the FMUs do not provide (clocks, configuration, variable
-/// dependencies at run time, adjoint derivatives): an error with the reason.
+/// dependencies at run time): an error with the reason.
 macro_rules! not_provided {
     ($($fn_name:ident $why:literal ($($arg:ident: $t:ty),*);)*) => {$(
         pub unsafe fn $fn_name<M: Model>(c: Inst, $($arg: $t),*) -> sys::fmi3Status {
@@ -444,9 +444,6 @@ not_provided! {
         "providesPerElementDependencies=\"false\"; the dependencies are in the ModelStructure"
         (dependent: Vr, element_indices: *mut usize, independents: *mut Vr,
          independent_indices: *mut usize, kinds: *mut sys::fmi3DependencyKind, n: usize);
-    fmi3GetAdjointDerivative "providesAdjointDerivatives=\"false\""
-        (unknowns: *const Vr, n_unknowns: usize, knowns: *const Vr, n_knowns: usize,
-         seed: *const f64, n_seed: usize, sensitivity: *mut f64, n_sensitivity: usize);
     fmi3EnterConfigurationMode "the FMU has no structural parameters" ();
     fmi3ExitConfigurationMode "the FMU has no structural parameters" ();
     fmi3GetIntervalDecimal "the FMU has no clocks"
@@ -521,31 +518,42 @@ pub unsafe fn fmi3DeserializeFMUState<M: Model>(
 }
 
 #[allow(clippy::too_many_arguments)]
-pub unsafe fn fmi3GetDirectionalDerivative<M: Model>(
-    c: Inst,
-    unknowns: *const Vr,
-    n_unknowns: usize,
-    knowns: *const Vr,
-    n_knowns: usize,
-    seed: *const f64,
-    n_seed: usize,
-    sensitivity: *mut f64,
-    n_sensitivity: usize,
-) -> sys::fmi3Status {
-    let request = DerivativeRequest {
-        unknowns,
-        n_unknowns,
-        knowns,
-        n_knowns,
-        seed,
-        n_seed,
-        sensitivity,
-        n_sensitivity,
-        names: ["unknowns", "knowns", "seed", "sensitivity"],
-    };
-    let f = "fmi3GetDirectionalDerivative";
-    // SAFETY: forwarded module contract.
-    unsafe { entry::get_directional_derivative::<M>(c, f, request) as _ }
+/// fmi3GetDirectionalDerivative and fmi3GetAdjointDerivative: the same
+/// arguments, the seed and sensitivity sized for the derivative asked.
+macro_rules! derivatives {
+    ($($fn_name:ident $which:ident;)*) => {$(
+        pub unsafe fn $fn_name<M: Model>(
+            c: Inst,
+            unknowns: *const Vr,
+            n_unknowns: usize,
+            knowns: *const Vr,
+            n_knowns: usize,
+            seed: *const f64,
+            n_seed: usize,
+            sensitivity: *mut f64,
+            n_sensitivity: usize,
+        ) -> sys::fmi3Status {
+            let request = DerivativeRequest {
+                unknowns,
+                n_unknowns,
+                knowns,
+                n_knowns,
+                seed,
+                n_seed,
+                sensitivity,
+                n_sensitivity,
+                names: ["unknowns", "knowns", "seed", "sensitivity"],
+            };
+            let f = stringify!($fn_name);
+            // SAFETY: forwarded module contract.
+            unsafe { entry::get_derivative::<M>(c, f, Derivative::$which, request) as _ }
+        }
+    )*};
+}
+
+derivatives! {
+    fmi3GetDirectionalDerivative Directional;
+    fmi3GetAdjointDerivative Adjoint;
 }
 
 pub unsafe fn fmi3UpdateDiscreteStates<M: Model>(

@@ -5,9 +5,8 @@
 use std::fmt::Write;
 
 use fmi_core::xml::{
-    base_unit_attributes, checked_variables, common_attributes, esc,
-    log_categories_and_default_experiment, max_output_derivative_order, num, sorted_dependencies,
-    used_units,
+    base_unit_attributes, checked_variables, common_attributes, dependencies_attributes, esc,
+    log_categories_and_default_experiment, max_output_derivative_order, num, used_units,
 };
 use fmi_core::{table, Causality, Model, VarType, Variable};
 
@@ -21,13 +20,10 @@ fn vr_of(vars: &[Variable], name: &str) -> u32 {
         .value_reference
 }
 
-/// The ModelStructure `dependencies` attribute of `v`: value references.
+/// The ModelStructure `dependencies` (value references) and
+/// `dependenciesKind` attributes of `v`.
 fn deps(vars: &[Variable], v: &Variable) -> String {
-    sorted_dependencies(vars, v)
-        .iter()
-        .map(|&i| vars[i].value_reference.to_string())
-        .collect::<Vec<_>>()
-        .join(" ")
+    dependencies_attributes(vars, v, |i| vars[i].value_reference.to_string())
 }
 
 /// The FMI 3.0 modelDescription.xml of `M`.
@@ -60,11 +56,11 @@ pub fn model_description<M: Model>() -> String {
     );
     let _ = writeln!(
         w,
-        r#"  <ModelExchange modelIdentifier="{id}" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="{dd}" needsCompletedIntegratorStep="false"/>"#
+        r#"  <ModelExchange modelIdentifier="{id}" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="{dd}" providesAdjointDerivatives="{dd}" needsCompletedIntegratorStep="false"/>"#
     );
     let _ = writeln!(
         w,
-        r#"  <CoSimulation modelIdentifier="{id}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="{dd}"{outputs}{intermediate} hasEventMode="false"/>"#,
+        r#"  <CoSimulation modelIdentifier="{id}" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="{dd}" providesAdjointDerivatives="{dd}"{outputs}{intermediate} hasEventMode="false"/>"#,
         outputs = max_output_derivative_order::<M>(),
         intermediate = if M::INTERMEDIATE_INPUTS {
             r#" providesIntermediateUpdate="true""#
@@ -139,7 +135,7 @@ pub fn model_description<M: Model>() -> String {
     for v in vars.iter().filter(|v| v.causality == Causality::Output) {
         let _ = writeln!(
             w,
-            r#"    <Output valueReference="{}" dependencies="{}"/>"#,
+            r#"    <Output valueReference="{}"{}/>"#,
             v.value_reference,
             deps(vars, v)
         );
@@ -147,7 +143,7 @@ pub fn model_description<M: Model>() -> String {
     for v in vars.iter().filter(|v| v.derivative_of.is_some()) {
         let _ = writeln!(
             w,
-            r#"    <ContinuousStateDerivative valueReference="{}" dependencies="{}"/>"#,
+            r#"    <ContinuousStateDerivative valueReference="{}"{}/>"#,
             v.value_reference,
             deps(vars, v)
         );

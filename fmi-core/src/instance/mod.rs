@@ -11,7 +11,7 @@ use std::fmt;
 use crate::intermediate::IntermediateLink;
 use crate::logging::{Category, Logger};
 use crate::machine::{Allowed, FmuType, State};
-use crate::model::{Model, ModelError};
+use crate::model::{Model, ModelError, ModelMessage};
 use crate::status::{Status, ERROR, OK, WARNING};
 use crate::variable::ValueReference;
 
@@ -183,20 +183,30 @@ impl<M: Model> Instance<M> {
     }
 
     /// `status`, or the warning status (logged) if the model raised a
-    /// warning and `status` is OK.
+    /// warning and `status` is OK; a correction the model reports is logged
+    /// with the status unchanged.
     #[inline(always)]
     fn warned(&mut self, f: &str, status: Status) -> Status {
-        match self.model.take_warning() {
-            Some(w) if status == OK => self.warn(f, &w),
+        match self.model.take_message() {
+            Some(message) if status == OK => self.report(f, message),
             _ => status,
         }
     }
 
     #[cold]
     #[inline(never)]
-    fn warn(&self, f: &str, warning: &str) -> Status {
-        self.log.warning(format_args!("{f}: {warning}"));
-        WARNING
+    fn report(&self, f: &str, message: ModelMessage) -> Status {
+        match message {
+            ModelMessage::Warning(warning) => {
+                self.log.warning(format_args!("{f}: {warning}"));
+                WARNING
+            }
+            ModelMessage::Corrected(note) => {
+                self.log
+                    .debug(Category::Inputs, format_args!("{f}: {note}"));
+                OK
+            }
+        }
     }
 
     #[cold]

@@ -257,10 +257,52 @@ impl<M: Model> Instance<M> {
             out.fill(0.0);
             return OK;
         }
+        if let Err(s) = self.check_jacobian_request(f, unknowns, knowns, seed) {
+            return s;
+        }
+        let result = self
+            .model
+            .directional_derivative(unknowns, knowns, seed, out);
+        self.derivative_result(f, result, out, "unknown")
+    }
+
+    /// The adjoint derivative: `out[j] = Σ_i seed[i] ∂unknowns[i]/∂knowns[j]`
+    /// (the transposed Jacobian times `seed`, one seed per unknown), with
+    /// the same unknowns and knowns as [`Instance::get_directional_derivative`].
+    pub fn get_adjoint_derivative(
+        &mut self,
+        f: &str,
+        unknowns: &[ValueReference],
+        knowns: &[ValueReference],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Status {
+        if unknowns.is_empty() || knowns.is_empty() {
+            out.fill(0.0);
+            return OK;
+        }
+        if let Err(s) = self.check_jacobian_request(f, unknowns, knowns, seed) {
+            return s;
+        }
+        let result = self.model.adjoint_derivative(unknowns, knowns, seed, out);
+        self.derivative_result(f, result, out, "known")
+    }
+
+    /// Whether a derivative request may be answered: the model provides
+    /// derivatives, every unknown is an output or a state derivative and
+    /// every known an input or (Model Exchange) a continuous state, and the
+    /// seed is finite.
+    fn check_jacobian_request(
+        &self,
+        f: &str,
+        unknowns: &[ValueReference],
+        knowns: &[ValueReference],
+        seed: &[f64],
+    ) -> Result<(), Status> {
         if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
-            return self.error(format_args!(
+            return Err(self.error(format_args!(
                 "{f}: not supported (providesDirectionalDerivative=\"false\")"
-            ));
+            )));
         }
         let vars = M::INFO.variables;
         for (&vr, what) in unknowns
@@ -268,10 +310,7 @@ impl<M: Model> Instance<M> {
             .map(|v| (v, "unknown"))
             .chain(knowns.iter().map(|v| (v, "known")))
         {
-            let row = match self.var(f, vr, VarType::Real) {
-                Ok(row) => row.var,
-                Err(s) => return s,
-            };
+            let row = self.var(f, vr, VarType::Real)?.var;
             let fits = if what == "unknown" {
                 row.causality == Causality::Output || row.derivative_of.is_some()
             } else {
@@ -283,34 +322,44 @@ impl<M: Model> Instance<M> {
                 } else {
                     ("a known", "an input or a continuous state")
                 };
-                return self.error(format_args!(
+                return Err(self.error(format_args!(
                     "{f}: '{}' (vr {vr}) cannot be {a_what}: it is not {wanted}",
                     row.name
-                ));
+                )));
             }
             if what == "known"
                 && self.fmu_type == FmuType::CoSimulation
                 && row.causality != Causality::Input
             {
-                return self.error(format_args!(
+                return Err(self.error(format_args!(
                     "{f}: '{}' (vr {vr}) cannot be a known in Co-Simulation: its continuous \
                      states are internal, only inputs can be (use Model Exchange)",
                     row.name
-                ));
+                )));
             }
         }
         if let Some(i) = seed.iter().position(|x| !x.is_finite()) {
-            return self.error(format_args!("{f}: seed {i} is not finite ({})", seed[i]));
+            return Err(self.error(format_args!("{f}: seed {i} is not finite ({})", seed[i])));
         }
-        if let Err(e) = self
-            .model
-            .directional_derivative(unknowns, knowns, seed, out)
-        {
+        Ok(())
+    }
+
+    /// The status of a derivative the model computed into `out`, each entry
+    /// the derivative of one `entry` (unknown or known): an error if the
+    /// model failed or an entry is not finite.
+    fn derivative_result(
+        &self,
+        f: &str,
+        result: Result<(), ModelError>,
+        out: &[f64],
+        entry: &str,
+    ) -> Status {
+        if let Err(e) = result {
             return self.model_error(f, &e);
         }
         if let Some(i) = out.iter().position(|x| !x.is_finite()) {
             return self.error(format_args!(
-                "{f}: the derivative of unknown {i} is not finite ({})",
+                "{f}: the derivative of {entry} {i} is not finite ({})",
                 out[i]
             ));
         }

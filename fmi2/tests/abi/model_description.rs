@@ -53,7 +53,7 @@ fn model_description_xml() {
         r#"<Real unit="m/s" derivative="5"/>"#,
         r#"<Real unit="m/s2" derivative="6"/>"#,
         r#"<Integer/>"#,
-        "<Outputs>\n      <Unknown index=\"5\" dependencies=\"5\"/>\n      <Unknown index=\"6\" dependencies=\"6\"/>\n      <Unknown index=\"9\" dependencies=\"4 5 6\"/>\n      <Unknown index=\"10\" dependencies=\"\"/>\n    </Outputs>",
+        "<Outputs>\n      <Unknown index=\"5\" dependencies=\"5\" dependenciesKind=\"constant\"/>\n      <Unknown index=\"6\" dependencies=\"6\" dependenciesKind=\"constant\"/>\n      <Unknown index=\"9\" dependencies=\"4 5 6\"/>\n      <Unknown index=\"10\" dependencies=\"\"/>\n    </Outputs>",
         "<Derivatives>\n      <Unknown index=\"7\" dependencies=\"6\"/>\n      <Unknown index=\"8\" dependencies=\"4 5 6\"/>\n    </Derivatives>",
         "<InitialUnknowns>\n      <Unknown index=\"7\"/>\n      <Unknown index=\"8\"/>\n      <Unknown index=\"9\" dependencies=\"2 3 4 5 6 11\"/>\n      <Unknown index=\"10\" dependencies=\"\"/>\n    </InitialUnknowns>",
     ] {
