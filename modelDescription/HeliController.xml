@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="HeliController" guid="{62f061ec-ba26-5be6-f9ed-4339e6279745}" description="Adaptive hierarchical trajectory-tracking controller for a model-scaled helicopter (Zou, Nonlinear Dynamics 2015): position loop (14)-(15), command attitude (21), attitude loop (25)-(29), allocation (38)" author="HeliFMU" version="0.1.0" generationTool="HeliFMU fmi2-layer" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <ModelExchange modelIdentifier="heli_controller" canGetAndSetFMUstate="true" canSerializeFMUstate="true" completedIntegratorStepNotNeeded="true" providesDirectionalDerivative="false"/>
-  <CoSimulation modelIdentifier="heli_controller" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="HeliController" guid="{f34923ae-b0fe-f48c-688b-48ca0182f6df}" description="Adaptive hierarchical trajectory-tracking controller for a model-scaled helicopter (Zou, Nonlinear Dynamics 2015): position loop (14)-(15), command attitude (21), attitude loop (25)-(29), allocation (38)" author="HeliFMU" version="0.1.0" generationTool="HeliFMU fmi2-layer" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <ModelExchange modelIdentifier="heli_controller" canGetAndSetFMUstate="true" canSerializeFMUstate="true" completedIntegratorStepNotNeeded="true" providesDirectionalDerivative="true"/>
+  <CoSimulation modelIdentifier="heli_controller" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" maxOutputDerivativeOrder="1"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -64,6 +64,7 @@
     <Category name="logStatusDiscard" description="Calls that return fmi2Discard"/>
     <Category name="logEvents" description="Mode changes and events"/>
     <Category name="logCalls" description="Every FMI function call"/>
+    <Category name="logInputs" description="Inputs the model corrected before using them (status OK)"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="60.0" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
@@ -486,43 +487,43 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="64" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
+      <Unknown index="64" dependencies="37 38 39 40 41 42 55 56 57 58 59 60 61 62 63 78 79 80"/>
       <Unknown index="65" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
       <Unknown index="66" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
       <Unknown index="67" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
-      <Unknown index="68" dependencies="55"/>
-      <Unknown index="69" dependencies="56"/>
-      <Unknown index="70" dependencies="57"/>
-      <Unknown index="71" dependencies="37 55"/>
-      <Unknown index="72" dependencies="38 56"/>
-      <Unknown index="73" dependencies="39 57"/>
-      <Unknown index="74" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
-      <Unknown index="75" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
-      <Unknown index="76" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
-      <Unknown index="77" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
-      <Unknown index="78" dependencies="78"/>
-      <Unknown index="79" dependencies="79"/>
-      <Unknown index="80" dependencies="80"/>
-      <Unknown index="81" dependencies="81"/>
-      <Unknown index="82" dependencies="82"/>
-      <Unknown index="83" dependencies="83"/>
-      <Unknown index="84" dependencies="37 38 39 40 41 42 55 56 57 58 59 60 61 62 63 78 79 80"/>
-      <Unknown index="85" dependencies="37 38 39 40 41 42 55 56 57 58 59 60 61 62 63 78 79 80"/>
-      <Unknown index="86" dependencies="37 38 39 40 41 42 55 56 57 58 59 60 61 62 63 78 79 80"/>
+      <Unknown index="68" dependencies="55" dependenciesKind="fixed"/>
+      <Unknown index="69" dependencies="56" dependenciesKind="fixed"/>
+      <Unknown index="70" dependencies="57" dependenciesKind="fixed"/>
+      <Unknown index="71" dependencies="37 55" dependenciesKind="constant fixed"/>
+      <Unknown index="72" dependencies="38 56" dependenciesKind="constant fixed"/>
+      <Unknown index="73" dependencies="39 57" dependenciesKind="constant fixed"/>
+      <Unknown index="74" dependencies="43 44 45 46 47 48 49 50 51 87 88 89"/>
+      <Unknown index="75" dependencies="43 44 45 46 47 48 49 50 51 87 88 89"/>
+      <Unknown index="76" dependencies="43 44 45 46 47 48 49 50 51 87 88 89"/>
+      <Unknown index="77" dependencies="43 44 45 46 47 48 49 50 51 87 88 89"/>
+      <Unknown index="78" dependencies="78" dependenciesKind="constant"/>
+      <Unknown index="79" dependencies="79" dependenciesKind="constant"/>
+      <Unknown index="80" dependencies="80" dependenciesKind="constant"/>
+      <Unknown index="81" dependencies="81" dependenciesKind="constant"/>
+      <Unknown index="82" dependencies="82" dependenciesKind="constant"/>
+      <Unknown index="83" dependencies="83" dependenciesKind="constant"/>
+      <Unknown index="84" dependencies="37 40 55 58 61 78" dependenciesKind="dependent dependent dependent dependent fixed dependent"/>
+      <Unknown index="85" dependencies="38 41 56 59 62 79" dependenciesKind="dependent dependent dependent dependent fixed dependent"/>
+      <Unknown index="86" dependencies="39 42 57 60 63 80" dependenciesKind="dependent dependent dependent dependent fixed dependent"/>
     </Outputs>
     <Derivatives>
-      <Unknown index="93" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
-      <Unknown index="94" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
-      <Unknown index="95" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
-      <Unknown index="96" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
-      <Unknown index="97" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
-      <Unknown index="98" dependencies="37 38 39 40 41 42 43 44 45 46 47 48 49 50 51 52 53 54 55 56 57 58 59 60 61 62 63 78 79 80 81 82 83 87 88 89 90 91 92"/>
-      <Unknown index="99" dependencies="90"/>
-      <Unknown index="100" dependencies="91"/>
-      <Unknown index="101" dependencies="92"/>
-      <Unknown index="102" dependencies="37 38 39 40 41 42 55 56 57 58 59 60 61 62 63 78 79 80 87 88 89 90 91 92"/>
-      <Unknown index="103" dependencies="37 38 39 40 41 42 55 56 57 58 59 60 61 62 63 78 79 80 87 88 89 90 91 92"/>
-      <Unknown index="104" dependencies="37 38 39 40 41 42 55 56 57 58 59 60 61 62 63 78 79 80 87 88 89 90 91 92"/>
+      <Unknown index="93" dependencies="37 40 55 58 78"/>
+      <Unknown index="94" dependencies="38 41 56 59 79"/>
+      <Unknown index="95" dependencies="39 42 57 60 80"/>
+      <Unknown index="96" dependencies="43 44 45 46 47 48 49 50 51 52 81 87 88 89 90 91 92" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent fixed dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="97" dependencies="43 44 45 46 47 48 49 50 51 53 82 87 88 89 90 91 92" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent fixed dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="98" dependencies="43 44 45 46 47 48 49 50 51 54 83 87 88 89 90 91 92" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent fixed dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="99" dependencies="90" dependenciesKind="constant"/>
+      <Unknown index="100" dependencies="91" dependenciesKind="constant"/>
+      <Unknown index="101" dependencies="92" dependenciesKind="constant"/>
+      <Unknown index="102" dependencies="37 40 55 58 61 78 87 90" dependenciesKind="dependent dependent dependent dependent fixed dependent fixed fixed"/>
+      <Unknown index="103" dependencies="38 41 56 59 62 79 88 91" dependenciesKind="dependent dependent dependent dependent fixed dependent fixed fixed"/>
+      <Unknown index="104" dependencies="39 42 57 60 63 80 89 92" dependenciesKind="dependent dependent dependent dependent fixed dependent fixed fixed"/>
     </Derivatives>
     <InitialUnknowns>
       <Unknown index="64"/>

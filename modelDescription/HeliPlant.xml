@@ -49,6 +49,7 @@
     <Category name="logStatusDiscard" description="Calls that return fmi2Discard"/>
     <Category name="logEvents" description="Mode changes and events"/>
     <Category name="logCalls" description="Every FMI function call"/>
+    <Category name="logInputs" description="Inputs the model corrected before using them (status OK)"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="60.0" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
@@ -371,12 +372,12 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="41" dependencies="41"/>
-      <Unknown index="42" dependencies="42"/>
-      <Unknown index="43" dependencies="43"/>
-      <Unknown index="44" dependencies="44"/>
-      <Unknown index="45" dependencies="45"/>
-      <Unknown index="46" dependencies="46"/>
+      <Unknown index="41" dependencies="41" dependenciesKind="constant"/>
+      <Unknown index="42" dependencies="42" dependenciesKind="constant"/>
+      <Unknown index="43" dependencies="43" dependenciesKind="constant"/>
+      <Unknown index="44" dependencies="44" dependenciesKind="constant"/>
+      <Unknown index="45" dependencies="45" dependenciesKind="constant"/>
+      <Unknown index="46" dependencies="46" dependenciesKind="constant"/>
       <Unknown index="47" dependencies="63 64 65 66"/>
       <Unknown index="48" dependencies="63 64 65 66"/>
       <Unknown index="49" dependencies="63 64 65 66"/>
@@ -386,9 +387,9 @@
       <Unknown index="53" dependencies="63 64 65 66"/>
       <Unknown index="54" dependencies="63 64 65 66"/>
       <Unknown index="55" dependencies="63 64 65 66"/>
-      <Unknown index="56" dependencies="56"/>
-      <Unknown index="57" dependencies="57"/>
-      <Unknown index="58" dependencies="58"/>
+      <Unknown index="56" dependencies="56" dependenciesKind="constant"/>
+      <Unknown index="57" dependencies="57" dependenciesKind="constant"/>
+      <Unknown index="58" dependencies="58" dependenciesKind="constant"/>
       <Unknown index="59" dependencies="63 64 65 66"/>
       <Unknown index="60" dependencies="63 64 65 66"/>
       <Unknown index="61" dependencies="63 64 65 66"/>

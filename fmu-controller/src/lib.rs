@@ -7,29 +7,114 @@
 use fmi_core::instance::time_eps;
 use std::cell::RefCell;
 
+use fmi_core::DependencyKind::{self, Constant, Fixed};
 use fmi_core::{
-    DefaultExperiment, InputSource, Model, ModelError, ModelInfo, ValueReference, Variable,
+    spread_seed, DefaultExperiment, InputSource, Model, ModelError, ModelInfo, ModelMessage,
+    ValueReference, Variable,
 };
 use heli::controller::{ControlOutput, ControllerState, ControllerVector, CONTROLLER_STATES};
 use heli::sim::PAPER_SCENARIO as S;
-use heli::{Controller, ControllerParams, Measurement, RefPoint, ReferenceKind};
+use heli::{Controller, ControllerParams, Dual64, Measurement, Real, RefPoint, ReferenceKind};
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 /// Every input and internal state: what the outputs of the attitude loop
-/// (direct feedthrough) and the adaptive laws depend on.
+/// (direct feedthrough, through the filter's ẋ₂, the command attitude and
+/// the thrust T_m of the allocation) depend on.
 const ALL: &[&str] = &[
     "position",
+    "velocity",
     "attitude",
+    "rate",
     "reference",
     "sigma_hat",
     "zeta_hat",
-    "filter",
+    "filter_x1",
+    "filter_x2",
 ];
-/// U and the position error depend on p, v, the external reference and σ̂.
-const POSITION: &[&str] = &["position", "reference", "sigma_hat"];
-/// ẋ₂ depends on U (position loop) and the filter states.
-const POSITION_AND_FILTER: &[&str] = &["position", "reference", "sigma_hat", "filter"];
+/// T_m = m ‖U‖ (20): every component of U's knowns.
+const THRUST: &[&str] = &["position", "velocity", "reference", "sigma_hat"];
+/// U_i of (14), component by component: p_i, v_i, the reference's i
+/// components and σ̂_i (a_ref enters with the factor 1 for reference 0).
+const U_X: &[&str] = &["p_x", "v_x", "p_ref_x", "v_ref_x", "a_ref_x", "sigma_hat_x"];
+const U_Y: &[&str] = &["p_y", "v_y", "p_ref_y", "v_ref_y", "a_ref_y", "sigma_hat_y"];
+const U_Z: &[&str] = &["p_z", "v_z", "p_ref_z", "v_ref_z", "a_ref_z", "sigma_hat_z"];
+/// e_R of (25): R and the command attitude R_c(x₁) of (21).
+const ATTITUDE_ERROR: &[&str] = &["attitude", "filter_x1"];
+/// ς̂̇_i of (29): ω̃_i through ω_i, R_e and ω_c(x₁, x₂), and ς̂_i.
+const ZETA_HAT_X: &[&str] = &[
+    "omega_x",
+    "attitude",
+    "filter_x1",
+    "filter_x2",
+    "zeta_hat_x",
+];
+const ZETA_HAT_Y: &[&str] = &[
+    "omega_y",
+    "attitude",
+    "filter_x1",
+    "filter_x2",
+    "zeta_hat_y",
+];
+const ZETA_HAT_Z: &[&str] = &[
+    "omega_z",
+    "attitude",
+    "filter_x1",
+    "filter_x2",
+    "zeta_hat_z",
+];
+/// σ̂̇_i of (15): ϑ_f,i (p_i, v_i and the reference's p, v) and σ̂_i (the
+/// projection).
+const SIGMA_HAT_X: &[&str] = &["p_x", "v_x", "p_ref_x", "v_ref_x", "sigma_hat_x"];
+const SIGMA_HAT_Y: &[&str] = &["p_y", "v_y", "p_ref_y", "v_ref_y", "sigma_hat_y"];
+const SIGMA_HAT_Z: &[&str] = &["p_z", "v_z", "p_ref_z", "v_ref_z", "sigma_hat_z"];
+/// ẋ₂,i of the command filter: U_i's knowns and x₁,i, x₂,i.
+const FILTER_X: &[&str] = &[
+    "p_x",
+    "v_x",
+    "p_ref_x",
+    "v_ref_x",
+    "a_ref_x",
+    "sigma_hat_x",
+    "filter_x1_x",
+    "filter_x2_x",
+];
+const FILTER_Y: &[&str] = &[
+    "p_y",
+    "v_y",
+    "p_ref_y",
+    "v_ref_y",
+    "a_ref_y",
+    "sigma_hat_y",
+    "filter_x1_y",
+    "filter_x2_y",
+];
+const FILTER_Z: &[&str] = &[
+    "p_z",
+    "v_z",
+    "p_ref_z",
+    "v_ref_z",
+    "a_ref_z",
+    "sigma_hat_z",
+    "filter_x1_z",
+    "filter_x2_z",
+];
+/// The filter's linear terms: −2ζω_n x₂ − ω_n² (x₁ − a_ref − …).
+const FILTER_X_KINDS: &[(&str, DependencyKind)] = &[
+    ("a_ref_x", Fixed),
+    ("filter_x1_x", Fixed),
+    ("filter_x2_x", Fixed),
+];
+const FILTER_Y_KINDS: &[(&str, DependencyKind)] = &[
+    ("a_ref_y", Fixed),
+    ("filter_x1_y", Fixed),
+    ("filter_x2_y", Fixed),
+];
+const FILTER_Z_KINDS: &[(&str, DependencyKind)] = &[
+    ("a_ref_z", Fixed),
+    ("filter_x1_z", Fixed),
+    ("filter_x2_z", Fixed),
+];
 
 fmi_core::variables! {
     /// Gains, the nominal model, the hover point, the solver step.
@@ -82,9 +167,9 @@ fmi_core::variables! {
         100 "p_x" "m" "measured position x, earth frame" in "position" bus "measurement" => u.meas.p.x;
         101 "p_y" "m" "measured position y, earth frame" in "position" bus "measurement" => u.meas.p.y;
         102 "p_z" "m" "measured position z (up), earth frame" in "position" bus "measurement" => u.meas.p.z;
-        103 "v_x" "m/s" "measured velocity x, earth frame" in "position" bus "measurement" => u.meas.v.x;
-        104 "v_y" "m/s" "measured velocity y, earth frame" in "position" bus "measurement" => u.meas.v.y;
-        105 "v_z" "m/s" "measured velocity z, earth frame" in "position" bus "measurement" => u.meas.v.z;
+        103 "v_x" "m/s" "measured velocity x, earth frame" in "velocity" bus "measurement" => u.meas.v.x;
+        104 "v_y" "m/s" "measured velocity y, earth frame" in "velocity" bus "measurement" => u.meas.v.y;
+        105 "v_z" "m/s" "measured velocity z, earth frame" in "velocity" bus "measurement" => u.meas.v.z;
         106 "R_11" "" "measured rotation body to earth, row 1 column 1" in "attitude" bus "measurement" => u.meas.r[(0, 0)];
         107 "R_12" "" "measured rotation body to earth, row 1 column 2" in "attitude" bus "measurement" => u.meas.r[(0, 1)];
         108 "R_13" "" "measured rotation body to earth, row 1 column 3" in "attitude" bus "measurement" => u.meas.r[(0, 2)];
@@ -94,9 +179,9 @@ fmi_core::variables! {
         112 "R_31" "" "measured rotation body to earth, row 3 column 1" in "attitude" bus "measurement" => u.meas.r[(2, 0)];
         113 "R_32" "" "measured rotation body to earth, row 3 column 2" in "attitude" bus "measurement" => u.meas.r[(2, 1)];
         114 "R_33" "" "measured rotation body to earth, row 3 column 3" in "attitude" bus "measurement" => u.meas.r[(2, 2)];
-        115 "omega_x" "rad/s" "measured body angular velocity x" in "attitude" bus "measurement" => u.meas.omega.x;
-        116 "omega_y" "rad/s" "measured body angular velocity y" in "attitude" bus "measurement" => u.meas.omega.y;
-        117 "omega_z" "rad/s" "measured body angular velocity z" in "attitude" bus "measurement" => u.meas.omega.z;
+        115 "omega_x" "rad/s" "measured body angular velocity x" in "rate" bus "measurement" => u.meas.omega.x;
+        116 "omega_y" "rad/s" "measured body angular velocity y" in "rate" bus "measurement" => u.meas.omega.y;
+        117 "omega_z" "rad/s" "measured body angular velocity z" in "rate" bus "measurement" => u.meas.omega.z;
         118 "p_ref_x" "m" "external reference position x (reference = 0)" in "reference" bus "reference" => u.external.p.x;
         119 "p_ref_y" "m" "external reference position y (reference = 0)" in "reference" bus "reference" => u.external.p.y;
         120 "p_ref_z" "m" "external reference position z (reference = 0)" in "reference" bus "reference" => u.external.p.z;
@@ -110,56 +195,56 @@ fmi_core::variables! {
 
     /// The law's outputs at the current time and inputs; σ̂ and ς̂ are
     /// continuous states.
-    pub mod outputs: output(out: &ControlOutput) {
-        200 "T_m" "N" "main-rotor thrust command T_m = m ||U|| (20)" bus "actuators" deps(ALL) => out.t_m;
+    pub mod outputs: output<T: Real>(out: &ControlOutput<T>) {
+        200 "T_m" "N" "main-rotor thrust command T_m = m ||U|| (20)" bus "actuators" deps(THRUST) => out.t_m;
         201 "T_t" "N" "tail-rotor thrust command from the allocation (38)" bus "actuators" deps(ALL) => out.t_t;
         202 "a_s" "rad" "longitudinal flapping command from the allocation (38)" bus "actuators" deps(ALL) => out.a_s;
         203 "b_s" "rad" "lateral flapping command from the allocation (38)" bus "actuators" deps(ALL) => out.b_s;
-        204 "p_c_x" "m" "reference position in use x" deps(&["p_ref_x"]) => out.reference.p.x;
-        205 "p_c_y" "m" "reference position in use y" deps(&["p_ref_y"]) => out.reference.p.y;
-        206 "p_c_z" "m" "reference position in use z" deps(&["p_ref_z"]) => out.reference.p.z;
-        207 "p_e_x" "m" "position error p - p_c x" deps(&["p_x", "p_ref_x"]) => out.p_e.x;
-        208 "p_e_y" "m" "position error p - p_c y" deps(&["p_y", "p_ref_y"]) => out.p_e.y;
-        209 "p_e_z" "m" "position error p - p_c z" deps(&["p_z", "p_ref_z"]) => out.p_e.z;
-        210 "e_R_x" "" "attitude error e_R of (25), x" deps(ALL) => out.e_r.x;
-        211 "e_R_y" "" "attitude error e_R of (25), y" deps(ALL) => out.e_r.y;
-        212 "e_R_z" "" "attitude error e_R of (25), z" deps(ALL) => out.e_r.z;
-        213 "e_R_norm" "" "||e_R||, below 1 when no singularity" deps(ALL) => out.e_r.norm();
+        204 "p_c_x" "m" "reference position in use x" deps(&["p_ref_x"]) kinds(&[("p_ref_x", Fixed)]) => out.reference.p.x;
+        205 "p_c_y" "m" "reference position in use y" deps(&["p_ref_y"]) kinds(&[("p_ref_y", Fixed)]) => out.reference.p.y;
+        206 "p_c_z" "m" "reference position in use z" deps(&["p_ref_z"]) kinds(&[("p_ref_z", Fixed)]) => out.reference.p.z;
+        207 "p_e_x" "m" "position error p - p_c x" deps(&["p_x", "p_ref_x"]) kinds(&[("p_x", Constant), ("p_ref_x", Fixed)]) => out.p_e.x;
+        208 "p_e_y" "m" "position error p - p_c y" deps(&["p_y", "p_ref_y"]) kinds(&[("p_y", Constant), ("p_ref_y", Fixed)]) => out.p_e.y;
+        209 "p_e_z" "m" "position error p - p_c z" deps(&["p_z", "p_ref_z"]) kinds(&[("p_z", Constant), ("p_ref_z", Fixed)]) => out.p_e.z;
+        210 "e_R_x" "" "attitude error e_R of (25), x" deps(ATTITUDE_ERROR) => out.e_r.x;
+        211 "e_R_y" "" "attitude error e_R of (25), y" deps(ATTITUDE_ERROR) => out.e_r.y;
+        212 "e_R_z" "" "attitude error e_R of (25), z" deps(ATTITUDE_ERROR) => out.e_r.z;
+        213 "e_R_norm" "" "||e_R||, below 1 when no singularity" deps(ATTITUDE_ERROR) => out.e_r.norm();
         214 "sigma_hat_x" "m/s2" "adaptive bound estimate sigma_hat of (15), x" in "sigma_hat" init(&[]) => out.sigma_hat.x;
         215 "sigma_hat_y" "m/s2" "adaptive bound estimate sigma_hat of (15), y" in "sigma_hat" init(&[]) => out.sigma_hat.y;
         216 "sigma_hat_z" "m/s2" "adaptive bound estimate sigma_hat of (15), z" in "sigma_hat" init(&[]) => out.sigma_hat.z;
         217 "zeta_hat_x" "N.m" "adaptive bound estimate varsigma_hat of (29), x" in "zeta_hat" init(&[]) => out.zeta_hat.x;
         218 "zeta_hat_y" "N.m" "adaptive bound estimate varsigma_hat of (29), y" in "zeta_hat" init(&[]) => out.zeta_hat.y;
         219 "zeta_hat_z" "N.m" "adaptive bound estimate varsigma_hat of (29), z" in "zeta_hat" init(&[]) => out.zeta_hat.z;
-        220 "U_x" "m/s2" "position-loop control U of (14), x" deps(POSITION) => out.u.x;
-        221 "U_y" "m/s2" "position-loop control U of (14), y" deps(POSITION) => out.u.y;
-        222 "U_z" "m/s2" "position-loop control U of (14), z" deps(POSITION) => out.u.z;
+        220 "U_x" "m/s2" "position-loop control U of (14), x" deps(U_X) kinds(&[("a_ref_x", Fixed)]) => out.u.x;
+        221 "U_y" "m/s2" "position-loop control U of (14), y" deps(U_Y) kinds(&[("a_ref_y", Fixed)]) => out.u.y;
+        222 "U_z" "m/s2" "position-loop control U of (14), z" deps(U_Z) kinds(&[("a_ref_z", Fixed)]) => out.u.z;
     }
 
     /// The command filter's states.
     pub mod filter: local(x: &ControllerState) {
-        230 "filter_x1_x" "m/s2" "command filter state x1 (filtered U), x" in "filter" => x.x1.x;
-        231 "filter_x1_y" "m/s2" "command filter state x1 (filtered U), y" in "filter" => x.x1.y;
-        232 "filter_x1_z" "m/s2" "command filter state x1 (filtered U), z" in "filter" => x.x1.z;
-        233 "filter_x2_x" "m/s3" "command filter state x2 (filtered dU/dt), x" in "filter" => x.x2.x;
-        234 "filter_x2_y" "m/s3" "command filter state x2 (filtered dU/dt), y" in "filter" => x.x2.y;
-        235 "filter_x2_z" "m/s3" "command filter state x2 (filtered dU/dt), z" in "filter" => x.x2.z;
+        230 "filter_x1_x" "m/s2" "command filter state x1 (filtered U), x" in "filter_x1" => x.x1.x;
+        231 "filter_x1_y" "m/s2" "command filter state x1 (filtered U), y" in "filter_x1" => x.x1.y;
+        232 "filter_x1_z" "m/s2" "command filter state x1 (filtered U), z" in "filter_x1" => x.x1.z;
+        233 "filter_x2_x" "m/s3" "command filter state x2 (filtered dU/dt), x" in "filter_x2" => x.x2.x;
+        234 "filter_x2_y" "m/s3" "command filter state x2 (filtered dU/dt), y" in "filter_x2" => x.x2.y;
+        235 "filter_x2_z" "m/s3" "command filter state x2 (filtered dU/dt), z" in "filter_x2" => x.x2.z;
     }
 
     /// der(x) of the 12 states σ̂, ς̂, x₁, x₂.
-    pub mod derivatives: derivative(d: &ControllerState) {
-        300 der("sigma_hat_x") "m/s3" deps(ALL) => d.sigma_hat.x;
-        301 der("sigma_hat_y") "m/s3" deps(ALL) => d.sigma_hat.y;
-        302 der("sigma_hat_z") "m/s3" deps(ALL) => d.sigma_hat.z;
-        303 der("zeta_hat_x") "N.m/s" deps(ALL) => d.zeta_hat.x;
-        304 der("zeta_hat_y") "N.m/s" deps(ALL) => d.zeta_hat.y;
-        305 der("zeta_hat_z") "N.m/s" deps(ALL) => d.zeta_hat.z;
-        306 der("filter_x1_x") "m/s3" deps(&["filter_x2_x"]) => d.x1.x;
-        307 der("filter_x1_y") "m/s3" deps(&["filter_x2_y"]) => d.x1.y;
-        308 der("filter_x1_z") "m/s3" deps(&["filter_x2_z"]) => d.x1.z;
-        309 der("filter_x2_x") "m/s4" deps(POSITION_AND_FILTER) => d.x2.x;
-        310 der("filter_x2_y") "m/s4" deps(POSITION_AND_FILTER) => d.x2.y;
-        311 der("filter_x2_z") "m/s4" deps(POSITION_AND_FILTER) => d.x2.z;
+    pub mod derivatives: derivative<T: Real>(d: &ControllerState<T>) {
+        300 der("sigma_hat_x") "m/s3" deps(SIGMA_HAT_X) => d.sigma_hat.x;
+        301 der("sigma_hat_y") "m/s3" deps(SIGMA_HAT_Y) => d.sigma_hat.y;
+        302 der("sigma_hat_z") "m/s3" deps(SIGMA_HAT_Z) => d.sigma_hat.z;
+        303 der("zeta_hat_x") "N.m/s" deps(ZETA_HAT_X) kinds(&[("zeta_hat_x", Fixed)]) => d.zeta_hat.x;
+        304 der("zeta_hat_y") "N.m/s" deps(ZETA_HAT_Y) kinds(&[("zeta_hat_y", Fixed)]) => d.zeta_hat.y;
+        305 der("zeta_hat_z") "N.m/s" deps(ZETA_HAT_Z) kinds(&[("zeta_hat_z", Fixed)]) => d.zeta_hat.z;
+        306 der("filter_x1_x") "m/s3" deps(&["filter_x2_x"]) kinds(&[("filter_x2_x", Constant)]) => d.x1.x;
+        307 der("filter_x1_y") "m/s3" deps(&["filter_x2_y"]) kinds(&[("filter_x2_y", Constant)]) => d.x1.y;
+        308 der("filter_x1_z") "m/s3" deps(&["filter_x2_z"]) kinds(&[("filter_x2_z", Constant)]) => d.x1.z;
+        309 der("filter_x2_x") "m/s4" deps(FILTER_X) kinds(FILTER_X_KINDS) => d.x2.x;
+        310 der("filter_x2_y") "m/s4" deps(FILTER_Y) kinds(FILTER_Y_KINDS) => d.x2.y;
+        311 der("filter_x2_z") "m/s4" deps(FILTER_Z) kinds(FILTER_Z_KINDS) => d.x2.z;
     }
 }
 
@@ -174,6 +259,10 @@ pub const VARIABLES: &[Variable] = &fmi_core::table![
 ];
 /// The rows agree with the bus contract (compile time).
 const _: () = heli_bus::check(VARIABLES, heli_bus::Side::Controller);
+
+/// The value references of the continuous states, in state order.
+pub const STATES: [ValueReference; CONTROLLER_STATES] =
+    fmi_core::table::state_value_references(VARIABLES);
 
 /// The controller's inputs, each a field a row of `inputs` names.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -225,15 +314,23 @@ pub struct ControllerModel {
     /// The law has projected a measured R off SO(3) by more than
     /// [`ROTATION_WARNING`] and the master has been told (once a run).
     warned_projection: bool,
+    /// The law has projected a measured R off SO(3) by at most
+    /// [`ROTATION_WARNING`] and said so in logInputs (once a run).
+    noted_projection: bool,
     #[serde(skip)]
-    warning: Option<String>,
+    message: Option<ModelMessage>,
 }
 
-/// A measured R off SO(3) by more than this max |RᵀR - I| is worth one
-/// warning: above the round-off of a double-precision rotation (and of one
-/// rounded to single precision, 6e-8), it tells of a solver at a loose
-/// tolerance or an estimator.
-pub const ROTATION_WARNING: f64 = 1e-6;
+/// A measured R off SO(3) by up to this max |RᵀR - I| is a rotation the law
+/// takes silently (its nearest rotation; status OK, one line in the
+/// category logInputs): the round-off of a double-precision rotation
+/// (1e-16) and of one rounded to single precision (6e-8), and every
+/// difference quotient a master takes on R's entries, whose steps of
+/// √eps·|x| to 1e-4 (and 1e-3 with margin) move R off SO(3) by twice the
+/// step (3e-8 to 2e-4, 2e-3). Beyond it the measurement itself is off (an
+/// estimator that drifts, a frame mixed up): a warning, once a run, up to
+/// the refusal at [`heli::controller::ROTATION_TOLERANCE`].
+pub const ROTATION_WARNING: f64 = 1e-2;
 
 /// Whether the law refused the measured R as no rotation.
 fn is_not_a_rotation(e: &heli::HeliError) -> bool {
@@ -313,7 +410,7 @@ impl ControllerModel {
             // Matched, not mapped: `map_err` would move the 46 numbers once more.
             match law {
                 Ok(out) => {
-                    if out.projected_defect > ROTATION_WARNING {
+                    if out.projected_defect > 0.0 {
                         self.note_projection(out.projected_defect);
                     }
                     self.outputs = Some(out)
@@ -344,13 +441,13 @@ impl ControllerModel {
         let law = self.controller.evaluate(self.time, &start, external);
         if law.is_ok() && !self.warned_unpropagated {
             self.warned_unpropagated = true;
-            self.warning = Some(format!(
+            self.message = Some(ModelMessage::Warning(format!(
                 "the measured R is not a rotation (max |R^T R - I| = {:.3e}) before the first step: \
                  the plant's outputs have not reached the controller yet; T_t, a_s, b_s and e_R \
                  are those of the start attitude R = I until they do (from the first step on, \
                  such an R is an error; this warning is given once)",
                 heli::so3::orthonormality_error(&meas.r)
-            ));
+            )));
         }
         law
     }
@@ -368,22 +465,55 @@ impl ControllerModel {
         }
     }
 
+    /// The law of `controller` at the current time, states and inputs, each
+    /// moving along its rate: the time at `time_rate`, the internal states
+    /// along `state_rate`, the inputs along `input_rate`.
+    fn law_along(
+        &self,
+        controller: &Controller,
+        time_rate: f64,
+        state_rate: &ControllerState,
+        input_rate: &InputValues,
+    ) -> Result<ControlOutput<Dual64>, ModelError> {
+        let u = inputs_of(&self.inputs);
+        let du = inputs_of(input_rate);
+        let x = controller.effective_state(self.time, &u.meas, &u.external);
+        controller
+            .evaluate_along(
+                Dual64::new(self.time, time_rate),
+                &x.along(state_rate),
+                &u.meas.along(&du.meas),
+                &u.external.along(&du.external),
+            )
+            .map_err(ModelError::from_display)
+    }
+
     fn effective_state(&self) -> ControllerState {
         let u = inputs_of(&self.inputs);
         self.controller
             .effective_state(self.time, &u.meas, &u.external)
     }
 
-    /// Warn once a run of a measured R the law projected far enough to say so.
+    /// Say once a run that the law projected a measured R: a warning above
+    /// [`ROTATION_WARNING`], a note in logInputs up to it.
     #[cold]
     fn note_projection(&mut self, defect: f64) {
-        if !self.warned_projection {
-            self.warned_projection = true;
-            self.warning = Some(format!(
-                "the measured R is off SO(3) by max |R^T R - I| = {defect:.3e} > {ROTATION_WARNING:e}: \
-                 the law uses the nearest rotation (refused above {:e}; this warning is given once)",
-                heli::controller::ROTATION_TOLERANCE
-            ));
+        let tolerance = heli::controller::ROTATION_TOLERANCE;
+        if defect > ROTATION_WARNING {
+            if !self.warned_projection {
+                self.warned_projection = true;
+                self.message = Some(ModelMessage::Warning(format!(
+                    "the measured R is off SO(3) by max |R^T R - I| = {defect:.3e} > {ROTATION_WARNING:e}: \
+                     the law uses the nearest rotation (refused above {tolerance:e}; this warning is given once)"
+                )));
+            }
+        } else if !self.noted_projection {
+            self.noted_projection = true;
+            self.message = Some(ModelMessage::Corrected(format!(
+                "the measured R is off SO(3) by max |R^T R - I| = {defect:.3e} <= {ROTATION_WARNING:e}: \
+                 the law uses the nearest rotation (a warning above {ROTATION_WARNING:e}, refused above \
+                 {tolerance:e}; this note is given once)"
+            )));
         }
     }
 
@@ -411,6 +541,8 @@ impl Model for ControllerModel {
     const NUMBER_OF_STATES: usize = CONTROLLER_STATES;
     const MAX_INPUT_DERIVATIVE_ORDER: i32 = 2;
     const INTERMEDIATE_INPUTS: bool = true;
+    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
+    const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 1;
 
     fn new() -> Self {
         let params = ControllerParams::default();
@@ -428,7 +560,8 @@ impl Model for ControllerModel {
             measuring: false,
             warned_unpropagated: false,
             warned_projection: false,
-            warning: None,
+            noted_projection: false,
+            message: None,
         }
     }
 
@@ -613,10 +746,80 @@ impl Model for ControllerModel {
         Ok(())
     }
 
-    #[inline(always)]
-    fn take_warning(&mut self) -> Option<String> {
-        self.warning.take()
+    /// The outputs and state derivatives `unknowns` at the current time,
+    /// states and inputs moving along `seed` over `knowns`: the law evaluated
+    /// once in dual numbers (forward-mode automatic differentiation, exact),
+    /// with the filter as the law has it now (before the first step it sits
+    /// on U, so U's inputs reach it).
+    fn directional_derivative(
+        &mut self,
+        unknowns: &[ValueReference],
+        knowns: &[ValueReference],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        self.sync_params()?;
+        let mut dx = ControllerVector::zeros();
+        let mut du = [0.0; inputs::COUNT];
+        spread_seed::<Self, _>(
+            knowns,
+            seed,
+            &STATES,
+            dx.as_mut_slice(),
+            &mut du,
+            |du, vr| inputs::index(vr).map(|i| &mut du[i]),
+        )?;
+        let along = ControllerState::from_vector(&dx);
+        let law = self.law_along(&self.controller, 0.0, &along, &du)?;
+        read_dual_parts(&law, unknowns, out)
     }
+
+    /// The outputs' first time derivatives at the current communication
+    /// point: the law's directional derivative along the states' own rate,
+    /// the inputs' derivatives set for the coming step (none: inputs held)
+    /// and time, with the filter as the step will run it (armed where it
+    /// sits).
+    fn output_derivatives(
+        &mut self,
+        vrs: &[ValueReference],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Result<(), ModelError> {
+        debug_assert!(orders.iter().all(|&k| k == 1));
+        self.sync_params()?;
+        let u = inputs_of(&self.inputs);
+        let stepping = self.controller.armed(self.time, &u.meas, &u.external);
+        let rate = stepping
+            .state_rate(self.time, &stepping.state, &u.meas, &u.external)
+            .map_err(ModelError::from_display)?;
+        let input_rate = if self.extrapolating {
+            self.input_rates[0]
+        } else {
+            [0.0; inputs::COUNT]
+        };
+        let law = self.law_along(&stepping, 1.0, &rate, &input_rate)?;
+        read_dual_parts(&law, vrs, out)
+    }
+
+    #[inline(always)]
+    fn take_message(&mut self) -> Option<ModelMessage> {
+        self.message.take()
+    }
+}
+
+/// The dual parts of the outputs and state derivatives `vrs` of `law`.
+fn read_dual_parts(
+    law: &ControlOutput<Dual64>,
+    vrs: &[ValueReference],
+    out: &mut [f64],
+) -> Result<(), ModelError> {
+    for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+        let y = outputs::get(law, vr)
+            .or_else(|| derivatives::get(&law.state_rate, vr))
+            .ok_or_else(|| ModelError::unknown(ControllerModel::INFO.model_identifier, vr))?;
+        *o = y.eps;
+    }
+    Ok(())
 }
 
 fmi2::export_fmu!(ControllerModel);
@@ -681,7 +884,9 @@ mod initialisation_order {
     fn before_the_first_step_a_zero_r_gives_the_start_attitudes_outputs_and_one_warning() {
         let mut m = unpropagated();
         let t_t = m.get_real(T_T).expect("tolerated before the first step");
-        let warning = m.take_warning().expect("a warning");
+        let Some(ModelMessage::Warning(warning)) = m.take_message() else {
+            panic!("a warning")
+        };
         assert!(warning.contains("before the first step"), "{warning}");
         // The outputs are those of R = I (the inputs' starts), the rest untouched.
         let mut level = ControllerModel::new();
@@ -694,7 +899,7 @@ mod initialisation_order {
         // Once a run.
         m.set_real(100, 0.5).unwrap();
         m.get_real(T_T).unwrap();
-        assert!(m.take_warning().is_none());
+        assert!(m.take_message().is_none());
         m.exit_initialization(0.0).unwrap();
         assert!(m.get_real(T_T).is_ok());
     }

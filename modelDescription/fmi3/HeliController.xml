@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="HeliController" instantiationToken="{62f061ec-ba26-5be6-f9ed-4339e6279745}" description="Adaptive hierarchical trajectory-tracking controller for a model-scaled helicopter (Zou, Nonlinear Dynamics 2015): position loop (14)-(15), command attitude (21), attitude loop (25)-(29), allocation (38)" author="HeliFMU" version="0.1.0" generationTool="HeliFMU fmi3" variableNamingConvention="structured">
-  <ModelExchange modelIdentifier="heli_controller" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" needsCompletedIntegratorStep="false"/>
-  <CoSimulation modelIdentifier="heli_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesIntermediateUpdate="true" hasEventMode="false"/>
+<fmiModelDescription fmiVersion="3.0" modelName="HeliController" instantiationToken="{f34923ae-b0fe-f48c-688b-48ca0182f6df}" description="Adaptive hierarchical trajectory-tracking controller for a model-scaled helicopter (Zou, Nonlinear Dynamics 2015): position loop (14)-(15), command attitude (21), attitude loop (25)-(29), allocation (38)" author="HeliFMU" version="0.1.0" generationTool="HeliFMU fmi3" variableNamingConvention="structured">
+  <ModelExchange modelIdentifier="heli_controller" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
+  <CoSimulation modelIdentifier="heli_controller" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" maxOutputDerivativeOrder="1" providesIntermediateUpdate="true" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -84,6 +84,7 @@
     <Category name="logStatusDiscard" description="Calls that return fmi2Discard"/>
     <Category name="logEvents" description="Mode changes and events"/>
     <Category name="logCalls" description="Every FMI function call"/>
+    <Category name="logInputs" description="Inputs the model corrected before using them (status OK)"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="60.0" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
@@ -194,41 +195,41 @@
     <Float64 name="der(filter_x2_z)" valueReference="311" description="derivative of filter_x2_z" causality="local" variability="continuous" initial="calculated" declaredType="m/s4" derivative="235"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="200" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
+    <Output valueReference="200" dependencies="100 101 102 103 104 105 118 119 120 121 122 123 124 125 126 214 215 216"/>
     <Output valueReference="201" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
     <Output valueReference="202" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
     <Output valueReference="203" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
-    <Output valueReference="204" dependencies="118"/>
-    <Output valueReference="205" dependencies="119"/>
-    <Output valueReference="206" dependencies="120"/>
-    <Output valueReference="207" dependencies="100 118"/>
-    <Output valueReference="208" dependencies="101 119"/>
-    <Output valueReference="209" dependencies="102 120"/>
-    <Output valueReference="210" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
-    <Output valueReference="211" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
-    <Output valueReference="212" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
-    <Output valueReference="213" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
-    <Output valueReference="214" dependencies="214"/>
-    <Output valueReference="215" dependencies="215"/>
-    <Output valueReference="216" dependencies="216"/>
-    <Output valueReference="217" dependencies="217"/>
-    <Output valueReference="218" dependencies="218"/>
-    <Output valueReference="219" dependencies="219"/>
-    <Output valueReference="220" dependencies="100 101 102 103 104 105 118 119 120 121 122 123 124 125 126 214 215 216"/>
-    <Output valueReference="221" dependencies="100 101 102 103 104 105 118 119 120 121 122 123 124 125 126 214 215 216"/>
-    <Output valueReference="222" dependencies="100 101 102 103 104 105 118 119 120 121 122 123 124 125 126 214 215 216"/>
-    <ContinuousStateDerivative valueReference="300" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
-    <ContinuousStateDerivative valueReference="301" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
-    <ContinuousStateDerivative valueReference="302" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
-    <ContinuousStateDerivative valueReference="303" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
-    <ContinuousStateDerivative valueReference="304" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
-    <ContinuousStateDerivative valueReference="305" dependencies="100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 214 215 216 217 218 219 230 231 232 233 234 235"/>
-    <ContinuousStateDerivative valueReference="306" dependencies="233"/>
-    <ContinuousStateDerivative valueReference="307" dependencies="234"/>
-    <ContinuousStateDerivative valueReference="308" dependencies="235"/>
-    <ContinuousStateDerivative valueReference="309" dependencies="100 101 102 103 104 105 118 119 120 121 122 123 124 125 126 214 215 216 230 231 232 233 234 235"/>
-    <ContinuousStateDerivative valueReference="310" dependencies="100 101 102 103 104 105 118 119 120 121 122 123 124 125 126 214 215 216 230 231 232 233 234 235"/>
-    <ContinuousStateDerivative valueReference="311" dependencies="100 101 102 103 104 105 118 119 120 121 122 123 124 125 126 214 215 216 230 231 232 233 234 235"/>
+    <Output valueReference="204" dependencies="118" dependenciesKind="fixed"/>
+    <Output valueReference="205" dependencies="119" dependenciesKind="fixed"/>
+    <Output valueReference="206" dependencies="120" dependenciesKind="fixed"/>
+    <Output valueReference="207" dependencies="100 118" dependenciesKind="constant fixed"/>
+    <Output valueReference="208" dependencies="101 119" dependenciesKind="constant fixed"/>
+    <Output valueReference="209" dependencies="102 120" dependenciesKind="constant fixed"/>
+    <Output valueReference="210" dependencies="106 107 108 109 110 111 112 113 114 230 231 232"/>
+    <Output valueReference="211" dependencies="106 107 108 109 110 111 112 113 114 230 231 232"/>
+    <Output valueReference="212" dependencies="106 107 108 109 110 111 112 113 114 230 231 232"/>
+    <Output valueReference="213" dependencies="106 107 108 109 110 111 112 113 114 230 231 232"/>
+    <Output valueReference="214" dependencies="214" dependenciesKind="constant"/>
+    <Output valueReference="215" dependencies="215" dependenciesKind="constant"/>
+    <Output valueReference="216" dependencies="216" dependenciesKind="constant"/>
+    <Output valueReference="217" dependencies="217" dependenciesKind="constant"/>
+    <Output valueReference="218" dependencies="218" dependenciesKind="constant"/>
+    <Output valueReference="219" dependencies="219" dependenciesKind="constant"/>
+    <Output valueReference="220" dependencies="100 103 118 121 124 214" dependenciesKind="dependent dependent dependent dependent fixed dependent"/>
+    <Output valueReference="221" dependencies="101 104 119 122 125 215" dependenciesKind="dependent dependent dependent dependent fixed dependent"/>
+    <Output valueReference="222" dependencies="102 105 120 123 126 216" dependenciesKind="dependent dependent dependent dependent fixed dependent"/>
+    <ContinuousStateDerivative valueReference="300" dependencies="100 103 118 121 214"/>
+    <ContinuousStateDerivative valueReference="301" dependencies="101 104 119 122 215"/>
+    <ContinuousStateDerivative valueReference="302" dependencies="102 105 120 123 216"/>
+    <ContinuousStateDerivative valueReference="303" dependencies="106 107 108 109 110 111 112 113 114 115 217 230 231 232 233 234 235" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent fixed dependent dependent dependent dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="304" dependencies="106 107 108 109 110 111 112 113 114 116 218 230 231 232 233 234 235" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent fixed dependent dependent dependent dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="305" dependencies="106 107 108 109 110 111 112 113 114 117 219 230 231 232 233 234 235" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent fixed dependent dependent dependent dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="306" dependencies="233" dependenciesKind="constant"/>
+    <ContinuousStateDerivative valueReference="307" dependencies="234" dependenciesKind="constant"/>
+    <ContinuousStateDerivative valueReference="308" dependencies="235" dependenciesKind="constant"/>
+    <ContinuousStateDerivative valueReference="309" dependencies="100 103 118 121 124 214 230 233" dependenciesKind="dependent dependent dependent dependent fixed dependent fixed fixed"/>
+    <ContinuousStateDerivative valueReference="310" dependencies="101 104 119 122 125 215 231 234" dependenciesKind="dependent dependent dependent dependent fixed dependent fixed fixed"/>
+    <ContinuousStateDerivative valueReference="311" dependencies="102 105 120 123 126 216 232 235" dependenciesKind="dependent dependent dependent dependent fixed dependent fixed fixed"/>
     <InitialUnknown valueReference="200"/>
     <InitialUnknown valueReference="201"/>
     <InitialUnknown valueReference="202"/>

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="HeliPlant" instantiationToken="{ffab7088-f483-5bf5-b7e5-e3056ecf148c}" description="Model-scaled helicopter (X-Cell 60): 6-DOF rigid body with the full nonlinear main/tail-rotor force and torque of Zou (2015), eqs. (3)-(7)" author="HeliFMU" version="0.1.0" generationTool="HeliFMU fmi3" variableNamingConvention="structured">
-  <ModelExchange modelIdentifier="heli_plant" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" needsCompletedIntegratorStep="false"/>
-  <CoSimulation modelIdentifier="heli_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" maxOutputDerivativeOrder="1" hasEventMode="false"/>
+  <ModelExchange modelIdentifier="heli_plant" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
+  <CoSimulation modelIdentifier="heli_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" maxOutputDerivativeOrder="1" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -64,6 +64,7 @@
     <Category name="logStatusDiscard" description="Calls that return fmi2Discard"/>
     <Category name="logEvents" description="Mode changes and events"/>
     <Category name="logCalls" description="Every FMI function call"/>
+    <Category name="logInputs" description="Inputs the model corrected before using them (status OK)"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="60.0" tolerance="1e-6" stepSize="0.001"/>
   <ModelVariables>
@@ -149,12 +150,12 @@
     <Float64 name="der(omega_z)" valueReference="317" description="derivative of omega_z" causality="local" variability="continuous" initial="calculated" declaredType="rad/s2" derivative="217"/>
   </ModelVariables>
   <ModelStructure>
-    <Output valueReference="200" dependencies="200"/>
-    <Output valueReference="201" dependencies="201"/>
-    <Output valueReference="202" dependencies="202"/>
-    <Output valueReference="203" dependencies="203"/>
-    <Output valueReference="204" dependencies="204"/>
-    <Output valueReference="205" dependencies="205"/>
+    <Output valueReference="200" dependencies="200" dependenciesKind="constant"/>
+    <Output valueReference="201" dependencies="201" dependenciesKind="constant"/>
+    <Output valueReference="202" dependencies="202" dependenciesKind="constant"/>
+    <Output valueReference="203" dependencies="203" dependenciesKind="constant"/>
+    <Output valueReference="204" dependencies="204" dependenciesKind="constant"/>
+    <Output valueReference="205" dependencies="205" dependenciesKind="constant"/>
     <Output valueReference="206" dependencies="240 241 242 243"/>
     <Output valueReference="207" dependencies="240 241 242 243"/>
     <Output valueReference="208" dependencies="240 241 242 243"/>
@@ -164,9 +165,9 @@
     <Output valueReference="212" dependencies="240 241 242 243"/>
     <Output valueReference="213" dependencies="240 241 242 243"/>
     <Output valueReference="214" dependencies="240 241 242 243"/>
-    <Output valueReference="215" dependencies="215"/>
-    <Output valueReference="216" dependencies="216"/>
-    <Output valueReference="217" dependencies="217"/>
+    <Output valueReference="215" dependencies="215" dependenciesKind="constant"/>
+    <Output valueReference="216" dependencies="216" dependenciesKind="constant"/>
+    <Output valueReference="217" dependencies="217" dependenciesKind="constant"/>
     <Output valueReference="218" dependencies="240 241 242 243"/>
     <Output valueReference="219" dependencies="240 241 242 243"/>
     <Output valueReference="220" dependencies="240 241 242 243"/>
