@@ -189,12 +189,13 @@ fn controller_step(c: &mut Criterion, names: &Names, ctl_fmu: &Fmu, plant_fmu: &
     plant.free_state(start);
 }
 
-/// The full Jacobian of a plant in Model Exchange at hover: every state
-/// derivative and output over every state and input, one
-/// fmi2GetDirectionalDerivative per known (the target: ≤ 50 µs).
-fn plant_jacobian(c: &mut Criterion, label: &str, path: &std::path::Path) {
+/// The full Jacobian of an FMU in Model Exchange at its start (a plant at
+/// hover, the controller on the start measurement): every state derivative
+/// and output over every state and input, one fmi2GetDirectionalDerivative
+/// per known (target: ≤ 50 µs).
+fn full_jacobian(c: &mut Criterion, label: &str, path: &std::path::Path) {
     use fmi_master::raw::{RawFmu, ME, OK};
-    let fmu = RawFmu::load(path).expect("the plant library loads");
+    let fmu = RawFmu::load(path).expect("the library loads");
     let inst = fmu.instantiate("jacobian", ME);
     assert_eq!(inst.setup_experiment(None, 0.0, None), OK);
     assert_eq!(inst.enter_initialization_mode(), OK);
@@ -320,8 +321,9 @@ fn benches(c: &mut Criterion) {
         controller_step(c, names, &ctl, &plant);
     }
     controller_intermediate_step(c);
-    plant_jacobian(c, "plant", &plant_path());
-    plant_jacobian(
+    full_jacobian(c, "controller", &controller_path());
+    full_jacobian(c, "plant", &plant_path());
+    full_jacobian(
         c,
         "plant_hifi",
         &benches::lib_dir().join("libheli_plant_hifi.so"),

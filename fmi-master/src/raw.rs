@@ -818,6 +818,37 @@ impl RawInstance<'_> {
         )
     }
 
+    /// fmi3GetAdjointDerivative (FMI 3.0 only): a seed per unknown, a
+    /// result per known.
+    pub fn get_adjoint_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Status {
+        let Abi::Fmi3(g) = self.fmu.abi() else {
+            panic!("FMI 2.0 has no adjoint derivatives")
+        };
+        let (u, k, s) = (unknowns.as_ptr(), knowns.as_ptr(), seed.as_ptr());
+        let (nu, nk) = (unknowns.len(), knowns.len());
+        // SAFETY: see the impl comment.
+        let status = unsafe {
+            (g.get_adjoint_derivative)(
+                self.c,
+                u,
+                nu,
+                k,
+                nk,
+                s,
+                seed.len(),
+                out.as_mut_ptr(),
+                out.len(),
+            )
+        };
+        status as Status
+    }
+
     /// fmi2GetRealOutputDerivatives / fmi3GetOutputDerivatives.
     pub fn get_output_derivatives(&self, vrs: &[u32], orders: &[i32], out: &mut [f64]) -> Status {
         let (v, o, n) = (vrs.as_ptr(), orders.as_ptr(), vrs.len());

@@ -5,7 +5,7 @@
 use std::ffi::{c_char, c_void};
 use std::sync::{Arc, Mutex};
 
-use crate::fns2::{Status, ERROR};
+use crate::fns2::{Status, ERROR, WARNING};
 use crate::library::lossy;
 use crate::{sys, sys3};
 
@@ -29,6 +29,15 @@ impl Recorder {
         self.all()
             .into_iter()
             .filter(|m| m.status == ERROR)
+            .map(|m| m.text)
+            .collect()
+    }
+
+    /// The texts of the warnings, in order.
+    pub fn warnings(&self) -> Vec<String> {
+        self.all()
+            .into_iter()
+            .filter(|m| m.status == WARNING)
             .map(|m| m.text)
             .collect()
     }

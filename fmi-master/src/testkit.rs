@@ -187,8 +187,8 @@ pub fn directional_jacobian(
 /// The same Jacobian by central differences of fmi2GetReal (outputs and
 /// state derivatives), each known moved by ±h, h = 1e-5 max(1, |x|): a
 /// state through fmi2SetContinuousStates (`states` are the state value
-/// references in state order), an input through fmi2SetReal. The test's
-/// reference only; the FMU never differences.
+/// references in state order; none in Co-Simulation), an input through
+/// fmi2SetReal. The test's reference only; the FMU never differences.
 pub fn finite_difference_jacobian(
     inst: &crate::raw::RawInstance,
     states: &[u32],
@@ -198,7 +198,9 @@ pub fn finite_difference_jacobian(
     use crate::raw::OK;
     let n = states.len();
     let mut x = vec![0.0; n];
-    assert_eq!(inst.get_continuous_states(Some(&mut x), n), OK);
+    if n > 0 {
+        assert_eq!(inst.get_continuous_states(Some(&mut x), n), OK);
+    }
     let read = || {
         let mut y = vec![0.0; unknowns.len()];
         assert_eq!(
@@ -246,13 +248,138 @@ pub struct Point {
     pub inputs: Vec<(u32, f64)>,
 }
 
-/// At each point, every state derivative and output of `M` over every
-/// continuous state and input: fmi2GetDirectionalDerivative equals the
+/// Every output and state derivative of `M` (value references, table order).
+pub fn unknowns<M: Model>() -> Vec<u32> {
+    M::INFO
+        .variables
+        .iter()
+        .filter(|v| v.causality == fmi_core::Causality::Output || v.derivative_of.is_some())
+        .map(|v| v.value_reference)
+        .collect()
+}
+
+/// At the instance's current point, every unknown of `M` ([`unknowns`])
+/// over `knowns`: fmi2GetDirectionalDerivative (or fmi3's) equals the
 /// central difference to `|dd − fd| ≤ 1e-6 |dd| + floor` (relative 1e-6;
 /// `floor` is the differences' own error on entries that are 0), and what
-/// ModelStructure does not list is exactly 0. `states` are the state value
-/// references in state order. Returns the largest `|dd − fd| / |dd|` over
-/// the entries with `|dd| ≥ 1e-3`.
+/// ModelStructure does not list is exactly 0. `states` as in
+/// [`finite_difference_jacobian`]. Returns the directional Jacobian
+/// (`[j][i]` = ∂unknowns[i]/∂knowns[j]) and the largest `|dd − fd| / |dd|`
+/// over the entries with `|dd| ≥ 1e-3`.
+pub fn assert_jacobian_matches<M: Model>(
+    inst: &crate::raw::RawInstance,
+    states: &[u32],
+    knowns: &[u32],
+    floor: f64,
+    what: &str,
+) -> (Vec<Vec<f64>>, f64) {
+    let vars = M::INFO.variables;
+    let unknown_vrs = unknowns::<M>();
+    let row = |vr: u32| {
+        vars.iter()
+            .find(|v| v.value_reference == vr)
+            .expect("a row")
+    };
+    let listed: Vec<Vec<u32>> = unknown_vrs
+        .iter()
+        .map(|&vr| {
+            let rows = table::dependencies(vars, row(vr)).expect("resolved dependencies");
+            rows.iter().map(|&i| vars[i].value_reference).collect()
+        })
+        .collect();
+    let dd = directional_jacobian(inst, &unknown_vrs, knowns);
+    let fd = finite_difference_jacobian(inst, states, &unknown_vrs, knowns);
+    let mut worst = 0.0f64;
+    for (j, &known) in knowns.iter().enumerate() {
+        for (i, &unknown) in unknown_vrs.iter().enumerate() {
+            let (d, f) = (dd[j][i], fd[j][i]);
+            let name = row(unknown).name;
+            let here = format!("{what}: d {name} / d vr {known}");
+            assert!(
+                (d - f).abs() <= 1e-6 * d.abs() + floor,
+                "{here}: directional {d}, central difference {f}"
+            );
+            if !listed[i].contains(&known) {
+                assert_eq!(d, 0.0, "{here}: not in ModelStructure but {d}");
+            }
+            if d.abs() >= 1e-3 {
+                worst = worst.max((d - f).abs() / d.abs());
+            }
+        }
+    }
+    (dd, worst)
+}
+
+/// The dependencies ModelStructure declares of another kind than
+/// "dependent" hold the same value at every point of `jacobians` (each as
+/// [`assert_jacobian_matches`] returns it over `knowns`): a constant or
+/// fixed-parameter factor does not move.
+pub fn assert_linear_kinds_hold<M: Model>(knowns: &[u32], jacobians: &[Vec<Vec<f64>>]) {
+    use fmi_core::DependencyKind;
+    let vars = M::INFO.variables;
+    for (i, &vr) in unknowns::<M>().iter().enumerate() {
+        let v = vars
+            .iter()
+            .find(|v| v.value_reference == vr)
+            .expect("a row");
+        for k in table::dependencies(vars, v).expect("resolved dependencies") {
+            if table::dependency_kind(vars, v, k) == DependencyKind::Dependent {
+                continue;
+            }
+            let Some(j) = knowns.iter().position(|&x| x == vars[k].value_reference) else {
+                continue;
+            };
+            let first = jacobians[0][j][i];
+            for (p, jac) in jacobians.iter().enumerate() {
+                assert_eq!(
+                    jac[j][i],
+                    first,
+                    "point {p}: d {} / d {} is declared {:?} but moves",
+                    v.name,
+                    vars[k].name,
+                    table::dependency_kind(vars, v, k)
+                );
+            }
+        }
+    }
+}
+
+/// fmi3GetAdjointDerivative of an FMI 3.0 instance at its current point is
+/// the transposed Jacobian `dd` ([`assert_jacobian_matches`], over
+/// `knowns`) times the seed, for three seeds over every unknown of `M`, to
+/// the rounding of the sum (2 ulp of the sum of the terms' magnitudes).
+pub fn assert_adjoint_transposes<M: Model>(
+    inst: &crate::raw::RawInstance,
+    knowns: &[u32],
+    dd: &[Vec<f64>],
+) {
+    let unknown_vrs = unknowns::<M>();
+    for s in 0..3 {
+        let seed: Vec<f64> = (0..unknown_vrs.len())
+            .map(|i| ((i * 7 + s * 13) % 11) as f64 / 5.0 - 1.0)
+            .collect();
+        let mut adjoint = vec![f64::NAN; knowns.len()];
+        let status = inst.get_adjoint_derivative(&unknown_vrs, knowns, &seed, &mut adjoint);
+        assert_eq!(status, crate::raw::OK, "{:?}", inst.log.errors());
+        for (j, column) in dd.iter().enumerate() {
+            let terms = seed.iter().zip(column).map(|(w, d)| w * d);
+            let (sum, magnitude) = terms.fold((0.0, 0.0), |(s, m), x: f64| (s + x, m + x.abs()));
+            assert!(
+                (adjoint[j] - sum).abs() <= 2.0 * f64::EPSILON * magnitude,
+                "known vr {}: adjoint {} against the transposed directional {sum}",
+                knowns[j],
+                adjoint[j]
+            );
+        }
+    }
+}
+
+/// At each point, every state derivative and output of `M` over every
+/// continuous state and input of a Model Exchange instance:
+/// [`assert_jacobian_matches`] and [`assert_linear_kinds_hold`], and for
+/// FMI 3.0 [`assert_adjoint_transposes`]. `states`
+/// are the state value references in state order. Returns the largest
+/// relative difference.
 pub fn assert_directional_derivatives_match<M: Model>(
     fmu: &crate::raw::RawFmu,
     states: &[u32],
@@ -260,28 +387,15 @@ pub fn assert_directional_derivatives_match<M: Model>(
     floor: f64,
 ) -> f64 {
     use crate::raw::{ME, OK};
-    use fmi_core::Causality;
-    let vars = M::INFO.variables;
-    let unknowns: Vec<&fmi_core::Variable> = vars
-        .iter()
-        .filter(|v| v.causality == Causality::Output || v.derivative_of.is_some())
-        .collect();
-    let unknown_vrs: Vec<u32> = unknowns.iter().map(|v| v.value_reference).collect();
     let mut knowns = states.to_vec();
     knowns.extend(fmu.vrs("input"));
-    let listed: Vec<Vec<u32>> = unknowns
-        .iter()
-        .map(|v| {
-            let rows = table::dependencies(vars, v).expect("resolved dependencies");
-            rows.iter().map(|&i| vars[i].value_reference).collect()
-        })
-        .collect();
     let inst = fmu.instantiate("jacobian", ME);
     assert_eq!(inst.setup_experiment(None, 0.0, None), OK);
     assert_eq!(inst.enter_initialization_mode(), OK);
     assert_eq!(inst.exit_initialization_mode(), OK);
     assert_eq!(inst.enter_continuous_time_mode(), OK);
     let mut worst = 0.0f64;
+    let mut jacobians = Vec::new();
     for (p, point) in points.iter().enumerate() {
         assert_eq!(
             inst.set_continuous_states(Some(&point.states), states.len()),
@@ -290,25 +404,15 @@ pub fn assert_directional_derivatives_match<M: Model>(
         for &(vr, value) in &point.inputs {
             assert_eq!(inst.set_real(&[vr], &[value]), OK);
         }
-        let dd = directional_jacobian(&inst, &unknown_vrs, &knowns);
-        let fd = finite_difference_jacobian(&inst, states, &unknown_vrs, &knowns);
-        for (j, &known) in knowns.iter().enumerate() {
-            for (i, unknown) in unknowns.iter().enumerate() {
-                let (d, f) = (dd[j][i], fd[j][i]);
-                let what = format!("point {p}: d {} / d vr {known}", unknown.name);
-                assert!(
-                    (d - f).abs() <= 1e-6 * d.abs() + floor,
-                    "{what}: directional {d}, central difference {f}"
-                );
-                if !listed[i].contains(&known) {
-                    assert_eq!(d, 0.0, "{what}: not in ModelStructure but {d}");
-                }
-                if d.abs() >= 1e-3 {
-                    worst = worst.max((d - f).abs() / d.abs());
-                }
-            }
+        let (dd, w) =
+            assert_jacobian_matches::<M>(&inst, states, &knowns, floor, &format!("point {p}"));
+        if inst.version() == crate::raw::Version::Fmi3 {
+            assert_adjoint_transposes::<M>(&inst, &knowns, &dd);
         }
+        worst = worst.max(w);
+        jacobians.push(dd);
     }
+    assert_linear_kinds_hold::<M>(&knowns, &jacobians);
     worst
 }
 

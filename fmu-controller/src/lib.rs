@@ -209,7 +209,7 @@ fmi_core::variables! {
         210 "e_R_x" "" "attitude error e_R of (25), x" deps(ATTITUDE_ERROR) => out.e_r.x;
         211 "e_R_y" "" "attitude error e_R of (25), y" deps(ATTITUDE_ERROR) => out.e_r.y;
         212 "e_R_z" "" "attitude error e_R of (25), z" deps(ATTITUDE_ERROR) => out.e_r.z;
-        213 "e_R_norm" "" "||e_R||, below 1 when no singularity" deps(ATTITUDE_ERROR) => out.e_r.norm();
+        213 "e_R_norm" "" "||e_R||, below 1 when no singularity" deps(ATTITUDE_ERROR) => magnitude(&out.e_r);
         214 "sigma_hat_x" "m/s2" "adaptive bound estimate sigma_hat of (15), x" in "sigma_hat" init(&[]) => out.sigma_hat.x;
         215 "sigma_hat_y" "m/s2" "adaptive bound estimate sigma_hat of (15), y" in "sigma_hat" init(&[]) => out.sigma_hat.y;
         216 "sigma_hat_z" "m/s2" "adaptive bound estimate sigma_hat of (15), z" in "sigma_hat" init(&[]) => out.sigma_hat.z;
@@ -245,6 +245,16 @@ fmi_core::variables! {
         309 der("filter_x2_x") "m/s4" deps(FILTER_X) kinds(FILTER_X_KINDS) => d.x2.x;
         310 der("filter_x2_y") "m/s4" deps(FILTER_Y) kinds(FILTER_Y_KINDS) => d.x2.y;
         311 der("filter_x2_z") "m/s4" deps(FILTER_Z) kinds(FILTER_Z_KINDS) => d.x2.z;
+    }
+}
+
+/// ‖v‖, whose derivative at v = 0 (undefined, |s| along any direction) is
+/// taken as 0: what a central difference gives, and no NaN.
+fn magnitude<T: Real>(v: &Vector3<T>) -> T {
+    if v.norm_squared().value() == 0.0 {
+        T::zero()
+    } else {
+        v.norm()
     }
 }
 

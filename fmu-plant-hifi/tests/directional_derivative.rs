@@ -63,17 +63,22 @@ fn points(fmu: &RawFmu) -> Vec<Point> {
     .collect()
 }
 
+/// FMI 2.0 and 3.0 (which checks the adjoint too).
 #[test]
 fn directional_derivatives_equal_central_differences() {
-    let fmu = RawFmu::linked(fmi_master::linked_fns!(heli_plant_hifi));
-    let worst = testkit::assert_directional_derivatives_match::<PlantHiFiModel>(
-        &fmu,
-        &STATES,
-        &points(&fmu),
-        // At hover the air speed is 0, where the drag -½ρS|v|v is C¹ but
-        // not C²: the exact derivative is 0, the central difference
-        // up to ½ρS_y h/m = 1.6e-7.
-        2e-7,
-    );
-    eprintln!("largest relative difference {worst:e}");
+    for fmu in [
+        RawFmu::linked(fmi_master::linked_fns!(heli_plant_hifi)),
+        RawFmu::linked3(fmi_master::linked_fns3!(heli_plant_hifi)),
+    ] {
+        let worst = testkit::assert_directional_derivatives_match::<PlantHiFiModel>(
+            &fmu,
+            &STATES,
+            &points(&fmu),
+            // At hover the air speed is 0, where the drag -½ρS|v|v is C¹ but
+            // not C²: the exact derivative is 0, the central difference
+            // up to ½ρS_y h/m = 1.6e-7.
+            2e-7,
+        );
+        eprintln!("{:?}: largest relative difference {worst:e}", fmu.version());
+    }
 }

@@ -52,16 +52,19 @@ fn points(fmu: &RawFmu) -> Vec<Point> {
     std::iter::once(hover).chain(random).collect()
 }
 
+/// FMI 2.0 and 3.0 (which checks the adjoint too).
 #[test]
 fn directional_derivatives_equal_central_differences() {
-    let fmu = fmu();
-    let worst = testkit::assert_directional_derivatives_match::<PlantModel>(
-        &fmu,
-        &STATES,
-        &points(&fmu),
-        1e-8, // the differences' round-off
-    );
-    eprintln!("largest relative difference {worst:e}");
+    let fmi3 = RawFmu::linked3(fmi_master::linked_fns3!(heli_plant));
+    for fmu in [fmu(), fmi3] {
+        let worst = testkit::assert_directional_derivatives_match::<PlantModel>(
+            &fmu,
+            &STATES,
+            &points(&fmu),
+            1e-8, // the differences' round-off
+        );
+        eprintln!("{:?}: largest relative difference {worst:e}", fmu.version());
+    }
 }
 
 #[test]

@@ -111,15 +111,21 @@ fn output_derivative_requests_out_of_range_are_errors_with_a_message() {
         let fresh = fmu.instantiate("fresh", CS);
         assert_eq!(fresh.get_output_derivatives(&[200], &[1], &mut out), ERROR);
     }
-    // The controller declares no output derivatives.
-    let fmu = controller(Version::Fmi2);
-    let inst = fmu.instantiate("controller", CS);
-    assert_eq!(inst.enter_initialization_mode(), OK);
-    assert_eq!(inst.exit_initialization_mode(), OK);
-    let mut out = [0.0];
-    assert_eq!(inst.get_output_derivatives(&[200], &[1], &mut out), ERROR);
-    let e = inst.log.errors().pop().unwrap_or_default();
-    assert!(e.contains("maxOutputDerivativeOrder=\"0\""), "{e}");
+    // The controller declares order 1 (vr 200 is its T_m).
+    for version in Version::ALL {
+        let fmu = controller(version);
+        let inst = fmu.instantiate("controller", CS);
+        assert_eq!(inst.enter_initialization_mode(), OK);
+        assert_eq!(inst.exit_initialization_mode(), OK);
+        let mut out = [0.0];
+        assert_eq!(inst.get_output_derivatives(&[200], &[2], &mut out), ERROR);
+        let e = inst.log.errors().pop().unwrap_or_default();
+        assert!(
+            e.contains("outside 1..=1 (maxOutputDerivativeOrder)"),
+            "{e}"
+        );
+        assert_eq!(inst.get_output_derivatives(&[200], &[1], &mut out), OK);
+    }
 }
 
 /// The controller's internal states (σ̂, ς̂ and the filter) after a step.

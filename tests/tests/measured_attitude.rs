@@ -1,7 +1,8 @@
-//! The controller takes a measured R as it comes (issue 14), through its C
-//! ABI (`target/release/libheli_controller.so`): slightly off SO(3) it uses
-//! the nearest rotation and warns once a run; far from any rotation it
-//! returns fmi2Error with a message naming the defect.
+//! The controller takes a measured R as it comes, through its C ABI
+//! (`target/release/libheli_controller.so`): off SO(3) it uses the nearest
+//! rotation, silently up to 1e-2 (a note in logInputs) and with a warning
+//! once a run above; far from any rotation it returns fmi2Error with a
+//! message naming the defect.
 
 mod robust;
 
@@ -92,7 +93,12 @@ fn a_projection_is_warned_about_once_and_what_is_near_no_rotation_refused() {
         let r = rotation();
         assert_eq!(outputs_at(&inst, &r).0, OK);
         let mut tilted = r;
+        // A master's difference quotient: silent.
         tilted[0][1] += 2e-4;
+        assert_eq!(outputs_at(&inst, &tilted).0, OK);
+        assert!(inst.log.all().is_empty(), "{:?}", inst.log.all());
+        // Off by more than 1e-2: a warning.
+        tilted[0][1] += 2e-2;
         assert_eq!(outputs_at(&inst, &tilted).0, WARNING);
         let all = inst.log.all();
         let warning = all.last().expect("a message");
@@ -105,7 +111,7 @@ fn a_projection_is_warned_about_once_and_what_is_near_no_rotation_refused() {
             warning.text
         );
         // Once a run: the next projections are silent, a step is fine.
-        tilted[1][0] -= 1e-4;
+        tilted[1][0] -= 2e-2;
         assert_eq!(outputs_at(&inst, &tilted).0, OK);
         assert_eq!(inst.do_step(0.0, 1e-3), OK);
         assert_eq!(inst.log.all().len(), all.len());

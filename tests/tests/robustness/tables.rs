@@ -109,6 +109,7 @@ const TABLE3: &[(&str, &str, &str)] = &[
     ("fmi3SerializeFMUState", "INSTE", "INVCTE"),
     ("fmi3DeserializeFMUState", "INSTE", "INVCTE"),
     ("fmi3GetDirectionalDerivative", "NSTE", "NVCTE"),
+    ("fmi3GetAdjointDerivative", "NSTE", "NVCTE"),
     ("fmi3UpdateDiscreteStates", "", "V"),
     ("fmi3EnterContinuousTimeMode", "", "V"),
     ("fmi3CompletedIntegratorStep", "", "C"),
@@ -130,7 +131,6 @@ const TABLE3: &[(&str, &str, &str)] = &[
 const UNSUPPORTED3: &[&str] = &[
     "fmi3GetNumberOfVariableDependencies",
     "fmi3GetVariableDependencies",
-    "fmi3GetAdjointDerivative",
     "fmi3EnterConfigurationMode",
     "fmi3ExitConfigurationMode",
     "fmi3GetIntervalDecimal",
