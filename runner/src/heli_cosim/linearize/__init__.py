@@ -14,10 +14,9 @@ The closed loop (`closed_loop`): the controller (Model Exchange,
 reference = 2, hover at p_hover) and the plant, connected by name, at their
 joint equilibrium with σ̂ held (the adaptive law (15) only grows |σ̂| while
 ϑ_f ≠ 0 and has no equilibrium inside its bound at hover: σ̂ is a parameter
-of the linearisation, 0 by default). The controller does not provide
-directional derivatives (see docs/linear.md); its Jacobian there is a
-central difference of its own Model Exchange derivatives and outputs along
-the exact tangent directions of the plant's outputs.
+of the linearisation, 0 by default). The closed loop's A is exact too:
+the controller's directional derivatives along the exact tangent
+directions of the plant's outputs.
 
 Its modes (`modes`), the root locus over a plant parameter (`sweep`,
 `plot`) and the matrices' files (`files`) build on these. FMI 2.0 and 3.0

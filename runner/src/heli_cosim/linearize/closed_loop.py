@@ -1,7 +1,7 @@
 """The controller (reference = 2, hover at p_hover) and the plant, both
 Model Exchange and connected by name, at their joint equilibrium with σ̂
-held, and the closed loop's A there (the plant's part exact, the
-controller's a central difference along the plant's exact tangents)."""
+held, and the closed loop's A there from both FMUs' exact directional
+derivatives (the controller's along the plant's exact tangents)."""
 
 from __future__ import annotations
 
@@ -62,15 +62,9 @@ class ClosedLoop:
         self.plant.set_reals(COMMANDS, u)
         return y
 
-    def controller_response(self, y: np.ndarray, xc: np.ndarray) -> np.ndarray:
-        """[commands, der(controller states)] at measurement y, controller states xc."""
-        self.ctrl.set_reals(MEASUREMENT, y)
-        self.ctrl.set_states(xc)
-        return np.concatenate([self.ctrl.reals(COMMANDS), self.ctrl.derivatives()])
-
     def jacobian(self, xp: np.ndarray, xc: np.ndarray) -> tuple[np.ndarray, list[str], np.ndarray, np.ndarray]:
         """Reduced closed-loop A at (xp, xc), its state names, and E, P."""
-        y0 = self.set_point(xp, xc)
+        self.set_point(xp, xc)
         lin = linearize_plant(self.plant)
         ny = [lin.outputs.index(n) for n in MEASUREMENT]
         nu = [lin.inputs.index(n) for n in COMMANDS]
@@ -78,22 +72,15 @@ class ClosedLoop:
         e, p, names = reduction(self.plant.state_names, q0, self.ctrl.state_names)
         nxp = self.plant.nx
         # Directions of the closed-loop state: their effect on the measurement
-        # (exact, C of the plant) and on the controller's states.
+        # (exact, C of the plant) and on the controller's states, and the
+        # controller's response along each, its exact directional derivative.
         directions = e
-        dy = lin.c_fmu[ny, :] @ directions[:nxp, :]
-        dxc = directions[nxp:, :]
-        cols = []
-        for j in range(directions.shape[1]):
-            scale = max(float(np.max(np.abs(dy[:, j]))), float(np.max(np.abs(dxc[:, j]))))
-            if scale == 0.0:  # a plant state the controller does not see
-                cols.append(np.zeros(len(COMMANDS) + self.ctrl.nx))
-                continue
-            h = 1e-6 / scale
-            up = self.controller_response(y0 + h * dy[:, j], xc + h * dxc[:, j])
-            down = self.controller_response(y0 - h * dy[:, j], xc - h * dxc[:, j])
-            cols.append((up - down) / (2 * h))
-        self.set_point(xp, xc)
-        response = np.column_stack(cols)  # [du; dxc_dot] per reduced direction
+        seeds = np.vstack([lin.c_fmu[ny, :] @ directions[:nxp, :], directions[nxp:, :]])
+        unknowns = list(COMMANDS) + self.ctrl.derivative_names
+        knowns = list(MEASUREMENT) + self.ctrl.state_names
+        response = np.column_stack(
+            [self.ctrl.directional_derivative(unknowns, knowns, seeds[:, j]) for j in range(seeds.shape[1])]
+        )  # [du; dxc_dot] per reduced direction
         du, dxc_dot = response[: len(COMMANDS)], response[len(COMMANDS) :]
         dxp_dot = lin.a_fmu @ directions[:nxp, :] + lin.b_fmu[:, nu] @ du
         a_full = np.vstack([dxp_dot, dxc_dot])
