@@ -55,7 +55,12 @@ impl Pair {
 
 /// `Err` naming the call and the instance's logged errors unless `status`
 /// is fmi2OK.
-fn check(inst: &RawInstance<'_>, status: Status, who: &str, call: &str) -> Result<(), String> {
+pub(crate) fn check(
+    inst: &RawInstance<'_>,
+    status: Status,
+    who: &str,
+    call: &str,
+) -> Result<(), String> {
     if status == OK {
         Ok(())
     } else {
@@ -67,19 +72,19 @@ fn check(inst: &RawInstance<'_>, status: Status, who: &str, call: &str) -> Resul
 }
 
 /// Value references and buffers of the exchange between the two.
-struct Coupling {
-    controller_outputs: Vec<u32>,
-    plant_outputs: Vec<u32>,
+pub(crate) struct Coupling {
+    pub(crate) controller_outputs: Vec<u32>,
+    pub(crate) plant_outputs: Vec<u32>,
     /// Controller inputs and the index in `plant_outputs` that feeds each.
-    controller_inputs: Vec<u32>,
-    from_plant: Vec<usize>,
+    pub(crate) controller_inputs: Vec<u32>,
+    pub(crate) from_plant: Vec<usize>,
     /// Plant inputs and the index in `controller_outputs` that feeds each.
-    plant_inputs: Vec<u32>,
-    from_controller: Vec<usize>,
-    yc: Vec<f64>,
-    yp: Vec<f64>,
-    uc: Vec<f64>,
-    up: Vec<f64>,
+    pub(crate) plant_inputs: Vec<u32>,
+    pub(crate) from_controller: Vec<usize>,
+    pub(crate) yc: Vec<f64>,
+    pub(crate) yp: Vec<f64>,
+    pub(crate) uc: Vec<f64>,
+    pub(crate) up: Vec<f64>,
 }
 
 /// `(input vrs, index of the output feeding each)` of `to`'s inputs that
@@ -105,7 +110,7 @@ fn connect(from: &RawFmu, to: &RawFmu) -> (Vec<u32>, Vec<usize>, Vec<String>) {
 }
 
 impl Coupling {
-    fn new(pair: &Pair) -> Result<Coupling, String> {
+    pub(crate) fn new(pair: &Pair) -> Result<Coupling, String> {
         let (controller_inputs, from_plant, open) = connect(&pair.plant, &pair.controller);
         let missing: Vec<&String> = open.iter().filter(|n| !n.contains("_ref_")).collect();
         if !missing.is_empty() {
@@ -134,7 +139,11 @@ impl Coupling {
     }
 
     /// Plant outputs to the controller, then controller outputs to the plant.
-    fn exchange(&mut self, c: &RawInstance<'_>, p: &RawInstance<'_>) -> Result<(), String> {
+    pub(crate) fn exchange(
+        &mut self,
+        c: &RawInstance<'_>,
+        p: &RawInstance<'_>,
+    ) -> Result<(), String> {
         let status = p.get_real(&self.plant_outputs, &mut self.yp);
         check(p, status, "plant", "fmi2GetReal")?;
         for (u, &i) in self.uc.iter_mut().zip(&self.from_plant) {
@@ -152,7 +161,7 @@ impl Coupling {
     }
 
     /// t, every controller output, every plant output (after an exchange).
-    fn row(&self, t: f64) -> Vec<f64> {
+    pub(crate) fn row(&self, t: f64) -> Vec<f64> {
         std::iter::once(t)
             .chain(self.yc.iter().copied())
             .chain(self.yp.iter().copied())
@@ -163,7 +172,7 @@ impl Coupling {
 /// fmi2SetupExperiment for [start, stop] and initialisation mode for both,
 /// with one exchange in it (the controller starts its filter from its
 /// inputs).
-fn initialise(
+pub(crate) fn initialise(
     c: &RawInstance<'_>,
     p: &RawInstance<'_>,
     coupling: &mut Coupling,
@@ -186,7 +195,7 @@ fn initialise(
 
 /// The column names of a trajectory of `pair`: t, the controller's
 /// outputs, the plant's outputs.
-fn columns(pair: &Pair) -> Vec<String> {
+pub(crate) fn columns(pair: &Pair) -> Vec<String> {
     let outputs = |fmu: &RawFmu, prefix: &str| -> Vec<String> {
         fmu.variables
             .iter()
