@@ -8,7 +8,7 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use heli::sim::{measure, plant_inputs};
-use heli::{Controller, ControllerParams, Plant, PlantInputs, PlantParams, RefPoint};
+use heli::{Controller, ControllerParams, Physics, Plant, PlantInputs, PlantParams, RefPoint};
 
 /// Steps between untimed resets to the initial state (10 s of model time).
 const CHUNK: u64 = 10_000;

@@ -265,6 +265,22 @@ pub const fn state_value_references<const N: usize>(vars: &[Variable]) -> [Value
     out
 }
 
+/// The value references of the derivative rows, in their order (that of
+/// the state vector), at compile time; `N` must be their number.
+pub const fn derivative_value_references<const N: usize>(vars: &[Variable]) -> [ValueReference; N] {
+    let mut out = [0; N];
+    let (mut k, mut i) = (0, 0);
+    while i < vars.len() {
+        if vars[i].derivative_of.is_some() {
+            out[k] = vars[i].value_reference;
+            k += 1;
+        }
+        i += 1;
+    }
+    assert!(k == N, "N must be the number of derivative rows");
+    out
+}
+
 /// Whether `a` and `b` are the same text (`==` in a `const fn`).
 pub const fn str_eq(a: &str, b: &str) -> bool {
     let (a, b) = (a.as_bytes(), b.as_bytes());

@@ -8,20 +8,18 @@
 //! every input and output of HeliPlant.fmu exists here under the same name,
 //! value reference, unit, causality and start (`tests/model_description.rs`
 //! also checks the XML against `modelDescription/HeliPlant.xml`); the
-//! derivatives and the hi-fi rows follow.
+//! derivatives and the hi-fi rows follow. `plant_interface::PlantModel`
+//! is the model over `heli::hifi::HiFiPlant`; this crate adds the
+//! [`Sensing`] and the hi-fi rows.
 
-use fmi_core::{
-    spread_seed, DefaultExperiment, Model, ModelError, ModelInfo, ValueReference, Variable,
-};
+use fmi_core::{ValueReference, Variable};
 use heli::hifi::{
-    coordinate_rate, HiFiCoordinates, HiFiInputs, HiFiParams, HiFiPlant, HiFiState, SensorParams,
-    Sensors, HIFI_COORDINATES,
+    HiFiCoordinates, HiFiInputs, HiFiParams, HiFiPlant, SensorParams, Sensors, HIFI_COORDINATES,
 };
-use heli::plant::{PlantCoordinates, PlantState, PLANT_COORDINATES};
-use heli::sim::PAPER_SCENARIO as S;
-use heli::{Dual64, Real};
+use heli::plant::{PlantState, PLANT_COORDINATES};
+use heli::{HeliError, Real};
 use nalgebra::{Vector2, Vector3};
-use plant_interface::{attitude, inputs, outputs, parameters, Attitude};
+use plant_interface::{attitude, inputs, outputs, parameters, Extras};
 use serde::{Deserialize, Serialize};
 
 plant_interface::state_derivatives! {
@@ -74,14 +72,14 @@ fmi_core::variables! {
     }
 
     /// The gust of the turbulence.
-    pub mod gust: output(g: &Vector3<f64>) {
+    pub mod gust: output<T: Real>(g: &Vector3<T>) {
         226 "gust_x" "m/s" "turbulence gust x, earth frame (piecewise constant)" deps(&[]) init(GUST0) => g.x;
         227 "gust_y" "m/s" "turbulence gust y, earth frame (piecewise constant)" deps(&[]) init(GUST0) => g.y;
         228 "gust_z" "m/s" "turbulence gust z, earth frame (piecewise constant)" deps(&[]) init(GUST0) => g.z;
     }
 
     /// The rotor's states: the flapping (a, b) and thrusts acting.
-    pub mod rotor: local(flap: &Vector2<f64>, thrust: &Vector2<f64>) {
+    pub mod rotor: local<T: Real>(flap: &Vector2<T>, thrust: &Vector2<T>) {
         222 "a_flap" "rad" "tip-path-plane flapping a (state; the limited a_s when the flapping dynamics are off)" in "rotor_states" => flap.x;
         223 "b_flap" "rad" "tip-path-plane flapping b (state; the limited b_s when the flapping dynamics are off)" in "rotor_states" => flap.y;
         224 "T_m_rotor" "N" "main-rotor thrust acting (state; the limited T_m when its lag is off)" in "rotor_states" => thrust.x;
@@ -118,43 +116,35 @@ pub const VARIABLES: &[Variable] = &fmi_core::table![
     rotor::ROWS,
     rotor_derivatives::ROWS,
 ];
-/// The rows agree with the bus contract (compile time).
-const _: () = heli_bus::check(VARIABLES, heli_bus::Side::Plant);
 
-/// The value references of the continuous states, in state order.
-pub const STATES: [ValueReference; HIFI_COORDINATES] =
-    fmi_core::table::state_value_references(VARIABLES);
+/// What the model description says the FMU is.
+const DESCRIPTION: &str = "Higher-fidelity model-scaled helicopter (X-Cell 60, Gavrilets 2003): \
+                           HeliPlant's rigid body and rotor plus tip-path-plane flapping \
+                           dynamics, thrust lags and limits, fuselage drag with wind and gusts, \
+                           sensor noise and latency, each switchable";
 
-/// The hi-fi plant instance data: parameters, held inputs, the core plant and
-/// the sensors.
+plant_interface::plant_fmu! {
+    /// `HeliPlantHiFi.fmu`: the hi-fi physics with its sensors.
+    HeliPlantHiFi(HiFiPlant, Sensing; HIFI_COORDINATES) =
+        PlantHiFiModel("HeliPlantHiFi", "heli_plant_hifi", DESCRIPTION, VARIABLES)
+}
+
+/// The sensors and their parameters; the effects' parameters and the wind
+/// are the physics' own (`HiFiParams`, `HiFiInputs`).
 #[derive(Debug, Serialize, Deserialize)]
-pub struct PlantHiFiModel {
-    params: HiFiParams,
-    sensor_params: SensorParams,
-    inputs: HiFiInputs,
-    plant: HiFiPlant,
+pub struct Sensing {
+    params: SensorParams,
     sensors: Sensors,
-    /// The attitude quaternion of the continuous states.
-    attitude: Attitude,
-    /// Model Exchange time (Co-Simulation time is the layer's).
-    time: f64,
-    initialized: bool,
     /// Co-Simulation has stepped: outputs are the sensors' (noise, latency).
     /// Model Exchange never steps, so its outputs are the true states.
     stepped: bool,
 }
 
-impl Clone for PlantHiFiModel {
+impl Clone for Sensing {
     fn clone(&self) -> Self {
-        PlantHiFiModel {
+        Sensing {
             params: self.params,
-            sensor_params: self.sensor_params,
-            inputs: self.inputs,
-            plant: self.plant.clone(),
             sensors: self.sensors.clone(),
-            attitude: self.attitude,
-            time: self.time,
-            initialized: self.initialized,
             stepped: self.stepped,
         }
     }
@@ -163,273 +153,93 @@ impl Clone for PlantHiFiModel {
     /// FMU state into an existing one does not allocate.
     fn clone_from(&mut self, source: &Self) {
         self.params = source.params;
-        self.sensor_params = source.sensor_params;
-        self.inputs = source.inputs;
-        self.plant.clone_from(&source.plant);
         self.sensors.clone_from(&source.sensors);
-        self.attitude = source.attitude;
-        self.time = source.time;
-        self.initialized = source.initialized;
         self.stepped = source.stepped;
     }
 }
 
-/// Where an input of the hi-fi plant (the wind or the plant interface's) is
-/// stored in `u`.
-fn input_slot(u: &mut HiFiInputs, vr: ValueReference) -> Option<&mut f64> {
-    if wind::contains(vr) {
-        wind::slot(u, vr)
-    } else {
-        inputs::slot(&mut u.plant, vr)
-    }
-}
-
-impl PlantHiFiModel {
-    /// The Real parameter or input `vr`.
-    fn parameter_or_input(&self, vr: ValueReference) -> Option<f64> {
-        let (p, u) = (&self.params, &self.inputs);
-        parameters::get(&p.plant, vr)
-            .or_else(|| inputs::get(&u.plant, vr))
-            .or_else(|| effects::get(p, vr))
-            .or_else(|| sensors::get(&self.sensor_params, vr))
-            .or_else(|| wind::get(u, vr))
-    }
-
-    fn start(&mut self, t0: f64) -> Result<(), ModelError> {
-        self.validate()?;
-        self.plant =
-            HiFiPlant::new(self.params, t0, &self.inputs).map_err(ModelError::from_display)?;
-        self.sensors = Sensors::new(self.sensor_params, t0, &self.plant.state.body);
-        self.attitude.follow_r();
-        self.stepped = false;
-        Ok(())
-    }
-
-    /// The coordinates' rate at the current state and inputs.
-    fn coordinate_rate(&self) -> HiFiCoordinates {
-        let s = &self.plant.state;
-        let q = self.attitude.quaternion(&s.body.r);
-        coordinate_rate(s, &q, &self.plant.derivative(s, &self.inputs))
-    }
-
-    /// Before initialisation the states follow the parameters and inputs.
-    fn sync_initial_state(&mut self) -> Result<(), ModelError> {
-        if !self.initialized {
-            self.start(self.time)?;
-        }
-        Ok(())
-    }
-
-    /// What the outputs report: the sensors after a Co-Simulation step, else
-    /// the truth.
-    fn measured(&self) -> &PlantState {
-        if self.stepped {
-            &self.sensors.measured
-        } else {
-            &self.plant.state.body
-        }
-    }
-}
-
-impl Model for PlantHiFiModel {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "HeliPlantHiFi",
-        model_identifier: "heli_plant_hifi",
-        description: "Higher-fidelity model-scaled helicopter (X-Cell 60, Gavrilets 2003): \
-                      HeliPlant's rigid body and rotor plus tip-path-plane flapping dynamics, \
-                      thrust lags and limits, fuselage drag with wind and gusts, sensor noise \
-                      and latency, each switchable",
-        author: "HeliFMU",
-        version: env!("CARGO_PKG_VERSION"),
-        variables: VARIABLES,
-        default_experiment: DefaultExperiment::new(S.start_time, S.stop_time, S.step, S.tolerance),
-        terminals: &heli_bus::PLANT_TERMINALS,
-    };
-    const NUMBER_OF_STATES: usize = HIFI_COORDINATES;
-    const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
-    const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 1;
-
-    fn new() -> Self {
-        let params = HiFiParams::default();
-        let inputs = HiFiInputs::default();
-        let plant = HiFiPlant::new(params, 0.0, &inputs).expect("default parameters are valid");
-        let sensor_params = SensorParams::default();
-        PlantHiFiModel {
+impl Extras<HiFiPlant> for Sensing {
+    fn new(plant: &HiFiPlant) -> Self {
+        let params = SensorParams::default();
+        Sensing {
             params,
-            sensor_params,
-            inputs,
-            sensors: Sensors::new(sensor_params, 0.0, &plant.state.body),
-            attitude: Attitude::default(),
-            plant,
-            time: 0.0,
-            initialized: false,
+            sensors: Sensors::new(params, 0.0, &plant.state.body),
             stepped: false,
         }
     }
 
-    fn get_real(&mut self, vr: ValueReference) -> Result<f64, ModelError> {
-        if let Some(v) = self.parameter_or_input(vr) {
-            return Ok(v);
-        }
-        self.sync_initial_state()?;
-        if let Some(out) = outputs::get(self.measured(), || self.plant.mass(), vr) {
-            return Ok(out);
-        }
-        let (flap, thrust) = self.plant.rotor(&self.plant.state, &self.inputs.plant);
-        let value = rotor::get(&flap, &thrust, vr)
-            .or_else(|| gust::get(&self.plant.gust.value, vr))
-            .or_else(|| attitude::get(&self.attitude.quaternion(&self.plant.state.body.r), vr))
-            .or_else(|| {
-                let d = self.coordinate_rate();
-                let body: PlantCoordinates = d.fixed_rows::<PLANT_COORDINATES>(0).into_owned();
-                derivatives::get(&body, vr).or_else(|| rotor_derivatives::get(&d, vr))
-            });
-        value.ok_or_else(|| ModelError::unknown(Self::INFO.model_identifier, vr))
+    fn validate(&self) -> Result<(), HeliError> {
+        self.params.validate()
     }
 
-    fn set_real(&mut self, vr: ValueReference, value: f64) -> Result<(), ModelError> {
-        let set = if effects::contains(vr) {
-            effects::set(&mut self.params, vr, value)
-        } else if sensors::contains(vr) {
-            sensors::set(&mut self.sensor_params, vr, value)
-        } else if wind::contains(vr) {
-            wind::set(&mut self.inputs, vr, value)
-        } else {
-            plant_interface::set(&mut self.params.plant, &mut self.inputs.plant, vr, value)
-        };
-        if set {
-            Ok(())
-        } else {
-            Err(ModelError::unknown(Self::INFO.model_identifier, vr))
-        }
+    fn start(&mut self, t0: f64, plant: &HiFiPlant) {
+        self.sensors = Sensors::new(self.params, t0, &plant.state.body);
+        self.stepped = false;
     }
 
-    fn validate(&self) -> Result<(), ModelError> {
-        self.params.validate().map_err(ModelError::from_display)?;
-        self.sensor_params
-            .validate()
-            .map_err(ModelError::from_display)
-    }
-
-    fn get_integer(&mut self, vr: ValueReference) -> Result<i32, ModelError> {
-        effects::get_integer(&self.params, vr)
-            .or_else(|| sensors::get_integer(&self.sensor_params, vr))
-            .ok_or_else(|| ModelError::unknown(Self::INFO.model_identifier, vr))
-    }
-
-    fn set_integer(&mut self, vr: ValueReference, value: i32) -> Result<(), ModelError> {
-        effects::set_integer(&mut self.params, vr, value)
-            .or_else(|| sensors::set_integer(&mut self.sensor_params, vr, value))
-            .ok_or_else(|| ModelError::unknown(Self::INFO.model_identifier, vr))
-    }
-
-    fn exit_initialization(&mut self, t0: f64) -> Result<(), ModelError> {
-        self.time = t0;
-        self.start(t0)?;
-        self.initialized = true;
-        Ok(())
-    }
-
-    fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
-        // A failed step leaves the plant as it was (the core's contract).
-        self.plant
-            .do_step(t, h, &self.inputs)
-            .map_err(ModelError::from_display)?;
-        self.sensors.sample(t + h, &self.plant.state.body);
+    fn stepped(&mut self, t: f64, plant: &HiFiPlant) {
+        self.sensors.sample(t, &plant.state.body);
         self.stepped = true;
-        self.attitude.follow_r();
-        self.time = t + h;
-        Ok(())
     }
 
-    fn set_time(&mut self, t: f64) {
-        self.time = t;
-    }
-
-    fn get_continuous_states(&self, x: &mut [f64]) {
-        let s = &self.plant.state;
-        let q = self.attitude.quaternion(&s.body.r);
-        x.copy_from_slice(s.coordinates(&q).as_slice());
-    }
-
-    fn set_continuous_states(&mut self, x: &[f64]) -> Result<(), ModelError> {
-        let (state, q) = HiFiState::from_coordinates(&HiFiCoordinates::from_column_slice(x));
-        self.attitude.set(q)?;
-        self.plant.state = state;
-        Ok(())
-    }
-
-    fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<(), ModelError> {
-        dx.copy_from_slice(self.coordinate_rate().as_slice());
-        Ok(())
-    }
-
-    fn handle_events(&mut self, t: f64) {
-        self.plant.handle_events(t);
-    }
-
-    fn next_time_event(&self) -> Option<f64> {
-        self.plant.next_event()
-    }
-
-    /// The outputs' first time derivatives at the current state, inputs
-    /// held: the directional derivative of the outputs along the states'
-    /// own rate, exact (with the sensors off: the derivatives are
-    /// the true state's, as the directional derivatives' outputs are).
-    fn output_derivatives(
-        &mut self,
-        vrs: &[ValueReference],
-        orders: &[i32],
-        out: &mut [f64],
-    ) -> Result<(), ModelError> {
-        debug_assert!(orders.iter().all(|&k| k == 1));
-        let rate = self.coordinate_rate();
-        self.directional_derivative(vrs, &STATES, rate.as_slice(), out)
-    }
-
-    /// The outputs and state derivatives `unknowns` at the current state and
-    /// inputs moving along `seed` over `knowns`: the physics evaluated once
-    /// in dual numbers, whose derivative parts are the directional
-    /// derivative (forward-mode automatic differentiation, exact). The gust
-    /// is piecewise constant: its derivative is 0. The outputs are the true
-    /// states' (Model Exchange has no sensors; in Co-Simulation the knowns
-    /// are inputs, on which no output depends).
-    fn directional_derivative(
-        &mut self,
-        unknowns: &[ValueReference],
-        knowns: &[ValueReference],
-        seed: &[f64],
-        out: &mut [f64],
-    ) -> Result<(), ModelError> {
-        self.sync_initial_state()?;
-        let s = &self.plant.state;
-        let x = s.coordinates(&self.attitude.quaternion(&s.body.r));
-        let mut dx = HiFiCoordinates::zeros();
-        let mut du = HiFiInputs::zeros();
-        spread_seed::<Self, _>(
-            knowns,
-            seed,
-            &STATES,
-            dx.as_mut_slice(),
-            &mut du,
-            input_slot,
-        )?;
-        let (state, q) = HiFiState::from_coordinates(&x.zip_map(&dx, Dual64::new));
-        let u = self.inputs.along(&du);
-        let rate = coordinate_rate(&state, &q, &self.plant.derivative(&state, &u));
-        let body: PlantCoordinates<Dual64> = rate.fixed_rows::<PLANT_COORDINATES>(0).into_owned();
-        let mass = Dual64::from_re(self.plant.mass());
-        for (&vr, o) in unknowns.iter().zip(out.iter_mut()) {
-            let y = outputs::get(&state.body, || mass, vr)
-                .or_else(|| derivatives::get(&body, vr))
-                .or_else(|| rotor_derivatives::get(&rate, vr))
-                .or_else(|| gust::contains(vr).then(|| Dual64::lift(0.0)))
-                .ok_or_else(|| ModelError::unknown(Self::INFO.model_identifier, vr))?;
-            *o = y.eps;
+    /// The sensors after a Co-Simulation step, else the truth.
+    fn measured<'a>(&'a self, plant: &'a HiFiPlant) -> &'a PlantState {
+        if self.stepped {
+            &self.sensors.measured
+        } else {
+            &plant.state.body
         }
-        Ok(())
+    }
+
+    fn get_real(&self, params: &HiFiParams, u: &HiFiInputs, vr: ValueReference) -> Option<f64> {
+        effects::get(params, vr)
+            .or_else(|| sensors::get(&self.params, vr))
+            .or_else(|| wind::get(u, vr))
+    }
+
+    fn set_real(
+        &mut self,
+        params: &mut HiFiParams,
+        u: &mut HiFiInputs,
+        vr: ValueReference,
+        value: f64,
+    ) -> bool {
+        if effects::contains(vr) {
+            effects::set(params, vr, value)
+        } else if sensors::contains(vr) {
+            sensors::set(&mut self.params, vr, value)
+        } else {
+            wind::set(u, vr, value)
+        }
+    }
+
+    fn get_integer(&self, params: &HiFiParams, vr: ValueReference) -> Option<i32> {
+        effects::get_integer(params, vr).or_else(|| sensors::get_integer(&self.params, vr))
+    }
+
+    fn set_integer(
+        &mut self,
+        params: &mut HiFiParams,
+        vr: ValueReference,
+        value: i32,
+    ) -> Option<()> {
+        effects::set_integer(params, vr, value)
+            .or_else(|| sensors::set_integer(&mut self.params, vr, value))
+    }
+
+    fn input_slot(u: &mut HiFiInputs, vr: ValueReference) -> Option<&mut f64> {
+        wind::slot(u, vr)
+    }
+
+    /// The rotor's states and the gust; the gust is piecewise constant, so
+    /// its derivative is 0.
+    fn value<T: Real>(
+        plant: &HiFiPlant,
+        x: &heli::hifi::HiFiState<T>,
+        u: &HiFiInputs<T>,
+        vr: ValueReference,
+    ) -> Option<T> {
+        let (flap, thrust) = plant.rotor(x, &u.plant);
+        rotor::get(&flap, &thrust, vr).or_else(|| gust::get(&plant.gust.value.map(T::lift), vr))
     }
 }
-
-fmi2::export_fmu!(PlantHiFiModel);
-fmi3::export_fmu!(PlantHiFiModel);

@@ -2,6 +2,10 @@
 
 use std::ops::{Add, Mul};
 
+use nalgebra::SMatrix;
+
+use crate::real::Real;
+
 /// One classical RK4 step of `ẋ = f(t, x)` from `(t, x)` over `h`. `T` is
 /// the state: an `SVector`, or a struct of the model's own fields with the
 /// same element-wise `+` and `* f64` (the stages then stay in the layout the
@@ -39,8 +43,22 @@ where
     Ok(x + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0))
 }
 
-/// `+`, `* f64` (for [`rk4_step`]) and `is_finite` field by field on a state
-/// struct whose fields are nalgebra vectors and matrices.
+/// Every entry finite: a state is checked so before a step accepts it.
+pub trait Finite {
+    fn is_finite(&self) -> bool;
+}
+
+impl<T: Real, const R: usize, const C: usize> Finite for SMatrix<T, R, C> {
+    #[inline(always)]
+    fn is_finite(&self) -> bool {
+        self.iter().all(|v| v.value().is_finite())
+    }
+}
+
+/// `+`, `* f64` (for [`rk4_step`]) and [`Finite`] field by field on a state
+/// struct whose fields are nalgebra vectors and matrices: over `f64`
+/// (`Name { fields }`), or over any [`Real`] (`Name<T> { fields; nested }`,
+/// the `nested` fields states of this kind themselves).
 macro_rules! fieldwise_state {
     ($ty:ident { $($field:ident),+ }) => {
         impl std::ops::Add for $ty {
@@ -57,10 +75,39 @@ macro_rules! fieldwise_state {
                 $ty { $($field: self.$field * k),+ }
             }
         }
-        impl $ty {
-            /// Every entry finite.
-            pub fn is_finite(&self) -> bool {
-                true $(&& self.$field.iter().all(|v| v.is_finite()))+
+        impl $crate::integrator::Finite for $ty {
+            #[inline(always)]
+            fn is_finite(&self) -> bool {
+                true $(&& $crate::integrator::Finite::is_finite(&self.$field))+
+            }
+        }
+    };
+    ($ty:ident<T> { $($field:ident),+ $(; $($nested:ident),+)? }) => {
+        impl<T: $crate::real::Real> std::ops::Add for $ty<T> {
+            type Output = $ty<T>;
+            #[inline(always)]
+            fn add(self, other: $ty<T>) -> $ty<T> {
+                $ty {
+                    $($field: self.$field + other.$field,)+
+                    $($($nested: self.$nested + other.$nested,)+)?
+                }
+            }
+        }
+        impl<T: $crate::real::Real> std::ops::Mul<f64> for $ty<T> {
+            type Output = $ty<T>;
+            #[inline(always)]
+            fn mul(self, k: f64) -> $ty<T> {
+                $ty {
+                    $($field: self.$field * T::lift(k),)+
+                    $($($nested: self.$nested * k,)+)?
+                }
+            }
+        }
+        impl<T: $crate::real::Real> $crate::integrator::Finite for $ty<T> {
+            #[inline(always)]
+            fn is_finite(&self) -> bool {
+                true $(&& $crate::integrator::Finite::is_finite(&self.$field))+
+                    $($(&& $crate::integrator::Finite::is_finite(&self.$nested))+)?
             }
         }
     };

@@ -19,6 +19,6 @@ pub mod trajectory;
 pub use controller::{ControlOutput, Controller, ControllerState, Measurement};
 pub use error::HeliError;
 pub use params::{ControllerParams, Gains, PlantParams, ReferenceKind, RigidBody, Rotor};
-pub use plant::{Plant, PlantInputs, PlantState};
+pub use plant::{Coordinates, Physics, Plant, PlantInputs, PlantState};
 pub use real::{Dual64, Real};
 pub use trajectory::RefPoint;

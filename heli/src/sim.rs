@@ -6,6 +6,7 @@
 use crate::controller::{ControlOutput, Controller, Measurement};
 use crate::error::HeliError;
 use crate::params::{ControllerParams, PlantParams};
+use crate::plant::Physics;
 use crate::plant::{Plant, PlantInputs};
 use crate::trajectory::RefPoint;
 

@@ -2,13 +2,18 @@
 //! parameters, inputs, outputs and state derivatives, each declared once
 //! with where it lives in `heli`'s plant types. A plant FMU adds its own
 //! variables; the controller connects to any of them unchanged. No FMI
-//! symbols here, so every plant FMU can depend on it.
+//! symbols here, so every plant FMU can depend on it. The plant FMUs'
+//! `Model`, written once over a physics of `heli`, is [`PlantModel`].
 
 use heli::plant::{PlantInputs, PlantState};
 use heli::so3::Quaternion;
 use heli::{PlantParams, Real};
 use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
+
+mod model;
+
+pub use model::{plant_info, Extras, NoExtras, PlantFmu, PlantModel};
 
 #[doc(hidden)]
 pub use fmi_core;
@@ -124,7 +129,7 @@ fmi_core::variables! {
 
 /// The derivative rows of the states p, v, q, ω, in state order (the
 /// coordinates of `heli::plant::PLANT_COORDINATES`), as a module
-/// `derivatives` of the plant crate (`get(&coordinate_rate, vr)`). der(p)
+/// `derivatives` of the plant crate. der(p)
 /// depends on v and der(q) on q and ω in every plant; what der(v) and der(ω)
 /// depend on is the plant's own: `v` and `omega` name it.
 #[macro_export]

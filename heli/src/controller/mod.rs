@@ -27,7 +27,7 @@ use nalgebra::{Matrix3, SVector, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::HeliError;
-use crate::integrator::{self, time_eps, Stepper};
+use crate::integrator::{self, time_eps, Finite, Stepper};
 use crate::params::{ControllerParams, ReferenceKind};
 use crate::so3;
 use crate::trajectory::{self, RefPoint, LIFT_END};
@@ -653,6 +653,7 @@ impl<F: Fn(f64) -> (Measurement, RefPoint)> Stepper for VaryingStepper<'_, F> {
 mod tests {
     use super::*;
     use crate::params::{PlantParams, Rotor};
+    use crate::plant::Physics;
     use crate::plant::{Plant, PlantInputs};
     use crate::so3::rotation_from_euler_zyx;
     #[test]

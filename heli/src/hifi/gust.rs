@@ -52,6 +52,7 @@ impl Gust {
 #[cfg(test)]
 mod tests {
     use crate::hifi::{HiFiInputs, HiFiParams, HiFiPlant};
+    use crate::plant::Physics;
 
     #[test]
     fn gusts_are_reproducible_and_independent_of_the_step() {

@@ -33,13 +33,14 @@ use nalgebra::{SVector, Scalar, Vector2, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::HeliError;
-use crate::integrator::{self, time_eps, Stepper};
+use crate::integrator;
+use crate::params::PlantParams;
 use crate::plant::{
-    self, plant_derivative, PlantCoordinates, PlantInputs, PlantState, PlantVector,
-    PLANT_COORDINATES, PLANT_STATES,
+    self, interface_part, mass_drop_event, mass_dropped_at, plant_derivative, Coordinates, Physics,
+    Plant, PlantCoordinates, PlantInputs, PlantState, PLANT_COORDINATES, PLANT_STATES,
 };
 use crate::real::{Dual64, Real};
-use crate::so3::{self, Quaternion};
+use crate::so3::Quaternion;
 
 pub use gust::Gust;
 pub use params::{xcell, HiFiParams};
@@ -68,23 +69,7 @@ impl Default for HiFiInputs {
     }
 }
 
-impl HiFiInputs {
-    /// All zero: the direction (seed) of a directional derivative.
-    pub fn zeros() -> Self {
-        HiFiInputs {
-            plant: PlantInputs::zeros(),
-            wind: Vector3::zeros(),
-        }
-    }
-
-    /// These inputs moving along `direction` (see [`PlantInputs::along`]).
-    pub fn along(&self, direction: &HiFiInputs) -> HiFiInputs<Dual64> {
-        HiFiInputs {
-            plant: self.plant.along(&direction.plant),
-            wind: self.wind.zip_map(&direction.wind, Dual64::new),
-        }
-    }
-}
+interface_part!([T: Scalar] HiFiInputs<T> => PlantInputs<T>, plant);
 
 /// Rigid body plus rotor states.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -96,6 +81,11 @@ pub struct HiFiState<T: Scalar = f64> {
     pub thrust: Vector2<T>,
 }
 
+integrator::fieldwise_state!(HiFiState<T> { flap, thrust; body });
+
+interface_part!([T: Scalar] HiFiState<T> => PlantState<T>, body);
+interface_part!([] HiFiParams => PlantParams, plant);
+
 impl HiFiState {
     /// `[p, v, R_11 … R_33, ω, a, b, T_m, T_t]`.
     pub fn to_vector(&self) -> HiFiVector {
@@ -106,35 +96,6 @@ impl HiFiState {
         x.fixed_rows_mut::<2>(PLANT_STATES + 2)
             .copy_from(&self.thrust);
         x
-    }
-
-    pub fn from_vector(x: &HiFiVector) -> Self {
-        let body: PlantVector = x.fixed_rows::<PLANT_STATES>(0).into_owned();
-        HiFiState {
-            body: PlantState::from_vector(&body),
-            flap: x.fixed_rows::<2>(PLANT_STATES).into_owned(),
-            thrust: x.fixed_rows::<2>(PLANT_STATES + 2).into_owned(),
-        }
-    }
-
-    /// The coordinates `[p, v, q, ω, a, b, T_m, T_t]` (see
-    /// [`plant::PLANT_COORDINATES`]), the attitude given as `q`.
-    pub fn coordinates(&self, q: &Quaternion) -> HiFiCoordinates {
-        rotor_coordinates(&self.body.coordinates(q), self)
-    }
-}
-
-impl<T: Real> HiFiState<T> {
-    /// The state and its attitude quaternion at the coordinates `x`.
-    pub fn from_coordinates(x: &HiFiCoordinates<T>) -> (HiFiState<T>, Quaternion<T>) {
-        let body: PlantCoordinates<T> = x.fixed_rows::<PLANT_COORDINATES>(0).into_owned();
-        let (body, q) = PlantState::from_coordinates(&body);
-        let state = HiFiState {
-            body,
-            flap: x.fixed_rows::<2>(PLANT_COORDINATES).into_owned(),
-            thrust: x.fixed_rows::<2>(PLANT_COORDINATES + 2).into_owned(),
-        };
-        (state, q)
     }
 }
 
@@ -155,16 +116,6 @@ fn rotor_coordinates<T: Real>(
     x.fixed_rows_mut::<2>(PLANT_COORDINATES + 2)
         .copy_from(&rotor.thrust);
     x
-}
-
-/// The rate of the coordinates at `x` (attitude `q`) from the state's
-/// derivative `rate`.
-pub fn coordinate_rate<T: Real>(
-    x: &HiFiState<T>,
-    q: &Quaternion<T>,
-    rate: &HiFiState<T>,
-) -> HiFiCoordinates<T> {
-    rotor_coordinates(&plant::coordinate_rate(&x.body, q, &rate.body), rate)
 }
 
 /// Fuselage drag in the body frame from the body-frame air velocity:
@@ -198,17 +149,10 @@ impl HiFiPlant {
     /// states start at the (limited) inputs `u`, i.e. in equilibrium.
     pub fn new(params: HiFiParams, t0: f64, u: &HiFiInputs) -> Result<Self, HeliError> {
         params.validate()?;
-        let p = &params.plant;
-        let e = p.euler0;
         let mut plant = HiFiPlant {
             params,
             state: HiFiState {
-                body: PlantState {
-                    p: p.p0,
-                    v: p.v0,
-                    r: so3::rotation_from_euler_zyx(e.x, e.y, e.z),
-                    omega: p.omega0,
-                },
+                body: PlantState::initial(&params.plant),
                 flap: Vector2::zeros(),
                 thrust: Vector2::zeros(),
             },
@@ -219,15 +163,6 @@ impl HiFiPlant {
         plant.state.thrust = plant.thrust_target(&u.plant);
         plant.handle_events(t0);
         Ok(plant)
-    }
-
-    pub fn mass(&self) -> f64 {
-        let m = self.params.plant.body.m;
-        if self.mass_dropped {
-            m * (1.0 - self.params.plant.mass_drop_fraction)
-        } else {
-            m
-        }
     }
 
     /// Commanded flapping after the limits.
@@ -250,8 +185,53 @@ impl HiFiPlant {
     pub fn wind<T: Real>(&self, u: &HiFiInputs<T>) -> Vector3<T> {
         u.wind + self.gust.value.map(T::lift)
     }
+}
 
-    pub fn derivative<T: Real>(&self, x: &HiFiState<T>, u: &HiFiInputs<T>) -> HiFiState<T> {
+impl Physics for HiFiPlant {
+    type Params = HiFiParams;
+    type Inputs<T: Real> = HiFiInputs<T>;
+    type State<T: Real> = HiFiState<T>;
+    /// The inputs themselves: the rotor terms follow the rotor's states.
+    type Held = HiFiInputs;
+    /// Whether the mass has dropped, and the gust.
+    type Discrete = (bool, Gust);
+
+    fn start(params: HiFiParams, t0: f64, u: &HiFiInputs) -> Result<Self, HeliError> {
+        HiFiPlant::new(params, t0, u)
+    }
+
+    fn validate(params: &HiFiParams) -> Result<(), HeliError> {
+        params.validate()
+    }
+
+    #[inline(always)]
+    fn params(&self) -> &HiFiParams {
+        &self.params
+    }
+
+    #[inline(always)]
+    fn state(&self) -> &HiFiState {
+        &self.state
+    }
+
+    #[inline(always)]
+    fn state_mut(&mut self) -> &mut HiFiState {
+        &mut self.state
+    }
+
+    fn discrete(&self) -> (bool, Gust) {
+        (self.mass_dropped, self.gust)
+    }
+
+    fn set_discrete(&mut self, (dropped, gust): (bool, Gust)) {
+        (self.mass_dropped, self.gust) = (dropped, gust);
+    }
+
+    fn mass(&self) -> f64 {
+        plant::mass(&self.params.plant, self.mass_dropped)
+    }
+
+    fn derivative<T: Real>(&self, x: &HiFiState<T>, u: &HiFiInputs<T>) -> HiFiState<T> {
         let p = &self.params;
         let (flap, thrust) = self.rotor(x, &u.plant);
         let mut pu = PlantInputs {
@@ -274,84 +254,71 @@ impl HiFiPlant {
         }
     }
 
-    /// Co-Simulation step: RK4 substeps of at most `solver_step`, split at the
-    /// mass drop and the gust samples, R re-orthonormalised after each.
-    /// On error the plant is left as it was before the call.
-    pub fn do_step(&mut self, t: f64, h: f64, inputs: &HiFiInputs) -> Result<(), HeliError> {
-        let before = (self.state, self.mass_dropped, self.gust);
-        let result = self.advance(t, h, inputs);
-        if result.is_err() {
-            (self.state, self.mass_dropped, self.gust) = before;
-        }
-        result
+    fn hold(&self, u: &HiFiInputs) -> HiFiInputs {
+        *u
     }
 
-    fn advance(&mut self, t: f64, h: f64, inputs: &HiFiInputs) -> Result<(), HeliError> {
-        let max_step = self.params.plant.solver_step;
-        integrator::advance(
-            &mut HiFiStepper {
-                plant: self,
-                inputs,
-            },
-            t,
-            h,
-            max_step,
-        )?;
-        if !self.state.to_vector().iter().all(|v| v.is_finite()) {
-            return Err(HeliError::NonFinite {
-                what: "plant state",
-            });
-        }
-        Ok(())
+    fn rate(&self, x: &HiFiState, u: &HiFiInputs) -> HiFiState {
+        self.derivative(x, u)
     }
 
     /// The next mass drop or gust sample.
-    pub fn next_event(&self) -> Option<f64> {
-        let p = &self.params.plant;
-        let drop = (!self.mass_dropped && p.mass_drop_fraction != 0.0).then_some(p.mass_drop_time);
+    fn next_event(&self) -> Option<f64> {
+        let drop = mass_drop_event(&self.params.plant, self.mass_dropped);
         match (drop, self.gust.next_sample(&self.params)) {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),
         }
     }
 
-    pub fn handle_events(&mut self, t: f64) {
-        let p = &self.params.plant;
-        if !self.mass_dropped && p.mass_drop_fraction != 0.0 && p.mass_drop_time <= t + time_eps(t)
-        {
-            self.mass_dropped = true;
-        }
+    fn handle_events(&mut self, t: f64) {
+        self.mass_dropped = mass_dropped_at(&self.params.plant, self.mass_dropped, t);
         self.gust.advance_to(&self.params, t);
     }
-}
 
-struct HiFiStepper<'a> {
-    plant: &'a mut HiFiPlant,
-    inputs: &'a HiFiInputs,
-}
-
-impl Stepper for HiFiStepper<'_> {
-    type Error = HeliError;
-
-    fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
-        let plant = &*self.plant;
-        let x = plant.state.to_vector();
-        let next = integrator::rk4_step(t, dt, &x, |_, y| {
-            let s = HiFiState::from_vector(y);
-            Ok::<_, HeliError>(plant.derivative(&s, self.inputs).to_vector())
-        })?;
-        let mut s = HiFiState::from_vector(&next);
-        s.body.r = so3::reorthonormalize(&s.body.r);
-        self.plant.state = s;
-        Ok(())
+    fn start_inputs() -> HiFiInputs {
+        HiFiInputs::default()
     }
 
-    fn next_event(&self) -> Option<f64> {
-        self.plant.next_event()
+    /// The plant's, no wind.
+    fn zero_inputs() -> HiFiInputs {
+        HiFiInputs {
+            plant: Plant::zero_inputs(),
+            wind: Vector3::zeros(),
+        }
     }
 
-    fn handle_events(&mut self, t: f64) {
-        self.plant.handle_events(t);
+    fn inputs_along(u: &HiFiInputs, direction: &HiFiInputs) -> HiFiInputs<Dual64> {
+        HiFiInputs {
+            plant: Plant::inputs_along(&u.plant, &direction.plant),
+            wind: u.wind.zip_map(&direction.wind, Dual64::new),
+        }
+    }
+}
+
+/// The plant's coordinates, then `[a, b, T_m, T_t]`.
+impl Coordinates<HIFI_COORDINATES> for HiFiPlant {
+    fn coordinates(x: &HiFiState, q: &Quaternion) -> HiFiCoordinates {
+        rotor_coordinates(&Plant::coordinates(&x.body, q), x)
+    }
+
+    fn from_coordinates<T: Real>(x: &HiFiCoordinates<T>) -> (HiFiState<T>, Quaternion<T>) {
+        let body: PlantCoordinates<T> = x.fixed_rows::<PLANT_COORDINATES>(0).into_owned();
+        let (body, q) = Plant::from_coordinates(&body);
+        let state = HiFiState {
+            body,
+            flap: x.fixed_rows::<2>(PLANT_COORDINATES).into_owned(),
+            thrust: x.fixed_rows::<2>(PLANT_COORDINATES + 2).into_owned(),
+        };
+        (state, q)
+    }
+
+    fn coordinate_rate<T: Real>(
+        x: &HiFiState<T>,
+        q: &Quaternion<T>,
+        rate: &HiFiState<T>,
+    ) -> HiFiCoordinates<T> {
+        rotor_coordinates(&Plant::coordinate_rate(&x.body, q, &rate.body), rate)
     }
 }
 

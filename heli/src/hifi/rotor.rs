@@ -78,6 +78,7 @@ mod tests {
 
     use crate::hifi::{HiFiInputs, HiFiParams, HiFiPlant};
     use crate::params::PlantParams;
+    use crate::plant::Physics;
 
     #[test]
     fn flapping_reaches_its_target_with_tau_e() {

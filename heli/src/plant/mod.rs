@@ -1,14 +1,19 @@
 //! The model-scaled helicopter: 6-DOF rigid body (3)–(6) with the full
-//! nonlinear rotor force and torque of Section 2.2 and (7).
+//! nonlinear rotor force and torque of Section 2.2 and (7); what every
+//! plant is, to its step and to an FMU, in `physics`.
+
+pub(crate) mod physics;
 
 use nalgebra::{Matrix3, SVector, Scalar, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::error::HeliError;
-use crate::integrator::{self, time_eps, Stepper};
+use crate::integrator::{self, time_eps};
 use crate::params::{PlantParams, Rotor};
 use crate::real::{Dual64, Real};
 use crate::so3::{self, hat, Quaternion};
+pub(crate) use physics::interface_part;
+pub use physics::{Coordinates, Held, Physics, StageInputs};
 
 /// Number of continuous states: p (3), v (3), R (9, row-major), ω (3).
 pub const PLANT_STATES: usize = 18;
@@ -23,9 +28,22 @@ pub struct PlantState<T: Scalar = f64> {
     pub omega: Vector3<T>,
 }
 
-integrator::fieldwise_state!(PlantState { p, v, r, omega });
+integrator::fieldwise_state!(PlantState<T> { p, v, r, omega });
+
+interface_part!([T: Scalar] PlantState<T>);
 
 impl PlantState {
+    /// At p0, v0, R(euler0), ω0 of `params`.
+    pub fn initial(params: &PlantParams) -> Self {
+        let e = params.euler0;
+        PlantState {
+            p: params.p0,
+            v: params.v0,
+            r: so3::rotation_from_euler_zyx(e.x, e.y, e.z),
+            omega: params.omega0,
+        }
+    }
+
     /// State vector `[p, v, R_11 R_12 … R_33, ω]`.
     pub fn to_vector(&self) -> PlantVector {
         let mut x = PlantVector::zeros();
@@ -48,56 +66,12 @@ impl PlantState {
             omega: x.fixed_rows::<3>(15).into_owned(),
         }
     }
-
-    /// The coordinates `[p, v, q, ω]` of this state, its attitude given as
-    /// the quaternion `q` (of `self.r`).
-    pub fn coordinates(&self, q: &Quaternion) -> PlantCoordinates {
-        let mut x = PlantCoordinates::zeros();
-        x.fixed_rows_mut::<3>(0).copy_from(&self.p);
-        x.fixed_rows_mut::<3>(3).copy_from(&self.v);
-        x.fixed_rows_mut::<4>(6).copy_from(q);
-        x.fixed_rows_mut::<3>(10).copy_from(&self.omega);
-        x
-    }
-}
-
-impl<T: Real> PlantState<T> {
-    /// The state and its attitude quaternion at the coordinates `x`
-    /// (R = R(q/|q|)).
-    pub fn from_coordinates(x: &PlantCoordinates<T>) -> (PlantState<T>, Quaternion<T>) {
-        let q: Quaternion<T> = x.fixed_rows::<4>(6).into_owned();
-        let state = PlantState {
-            p: x.fixed_rows::<3>(0).into_owned(),
-            v: x.fixed_rows::<3>(3).into_owned(),
-            r: so3::rotation_of_quaternion(&q),
-            omega: x.fixed_rows::<3>(10).into_owned(),
-        };
-        (state, q)
-    }
 }
 
 /// The continuous states an outside solver integrates: p, v, the attitude
-/// quaternion q (w, x, y, z) and ω. R = R(q/|q|) stays a rotation whatever
-/// the solver does to q, which R's nine integrated entries would not.
+/// quaternion q (w, x, y, z) and ω (see [`Coordinates`]).
 pub const PLANT_COORDINATES: usize = 13;
 pub type PlantCoordinates<T = f64> = SVector<T, PLANT_COORDINATES>;
-
-/// The rate of the coordinates at the state `x` with attitude quaternion `q`,
-/// from the state's derivative `rate`: ṗ, v̇, ω̇ as they are, q̇ of (5) in
-/// quaternion form.
-pub fn coordinate_rate<T: Real>(
-    x: &PlantState<T>,
-    q: &Quaternion<T>,
-    rate: &PlantState<T>,
-) -> PlantCoordinates<T> {
-    let mut dx = PlantCoordinates::zeros();
-    dx.fixed_rows_mut::<3>(0).copy_from(&rate.p);
-    dx.fixed_rows_mut::<3>(3).copy_from(&rate.v);
-    dx.fixed_rows_mut::<4>(6)
-        .copy_from(&so3::quaternion_rate(q, &x.omega));
-    dx.fixed_rows_mut::<3>(10).copy_from(&rate.omega);
-    dx
-}
 
 /// The plant's inputs: rotor commands and external force/torque.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -116,34 +90,8 @@ pub struct PlantInputs<T: Scalar = f64> {
     pub tau_ext: Vector3<T>,
 }
 
-impl PlantInputs {
-    /// All zero: the direction (seed) of a directional derivative, before
-    /// its entries are written.
-    pub fn zeros() -> Self {
-        PlantInputs {
-            t_m: 0.0,
-            t_t: 0.0,
-            a_s: 0.0,
-            b_s: 0.0,
-            f_ext: Vector3::zeros(),
-            tau_ext: Vector3::zeros(),
-        }
-    }
-
-    /// These inputs moving along `direction`: each entry the dual number
-    /// (value, rate).
-    pub fn along(&self, direction: &PlantInputs) -> PlantInputs<Dual64> {
-        let dual = |a: &Vector3<f64>, b: &Vector3<f64>| a.zip_map(b, Dual64::new);
-        PlantInputs {
-            t_m: Dual64::new(self.t_m, direction.t_m),
-            t_t: Dual64::new(self.t_t, direction.t_t),
-            a_s: Dual64::new(self.a_s, direction.a_s),
-            b_s: Dual64::new(self.b_s, direction.b_s),
-            f_ext: dual(&self.f_ext, &direction.f_ext),
-            tau_ext: dual(&self.tau_ext, &direction.tau_ext),
-        }
-    }
-}
+interface_part!([T: Scalar] PlantInputs<T>);
+interface_part!([] PlantParams);
 
 impl Default for PlantInputs {
     /// The input starts of docs/model.md#plant-io: T_m = m g, T_t = τ_m / l_t at hover.
@@ -229,6 +177,27 @@ pub fn plant_derivative<T: Real>(
     rigid_body_derivative(params.body.g, &params.body.j, mass, x, &loads)
 }
 
+/// The mass of (3): m, or m (1 - mass_drop_fraction) once `dropped`.
+pub fn mass(params: &PlantParams, dropped: bool) -> f64 {
+    let m = params.body.m;
+    if dropped {
+        m * (1.0 - params.mass_drop_fraction)
+    } else {
+        m
+    }
+}
+
+/// The time of the mass drop while it is pending (not `dropped`, a
+/// fraction other than 0).
+pub fn mass_drop_event(params: &PlantParams, dropped: bool) -> Option<f64> {
+    (!dropped && params.mass_drop_fraction != 0.0).then_some(params.mass_drop_time)
+}
+
+/// Whether the mass has dropped at `t`: `dropped`, or its time reached.
+pub fn mass_dropped_at(params: &PlantParams, dropped: bool, t: f64) -> bool {
+    dropped || mass_drop_event(params, dropped).is_some_and(|te| te <= t + time_eps(t))
+}
+
 /// The plant with its discrete state (whether the mass has dropped).
 /// (`Copy`, so that its clone, an FMU state's, is one copy rather than the
 /// field-wise clone derived for the generic `PlantState`.)
@@ -244,76 +213,13 @@ impl Plant {
     /// the parameters; events at `t0` are applied.
     pub fn new(params: PlantParams, t0: f64) -> Result<Self, HeliError> {
         params.validate()?;
-        let e = params.euler0;
         let mut plant = Plant {
             params,
-            state: PlantState {
-                p: params.p0,
-                v: params.v0,
-                r: so3::rotation_from_euler_zyx(e.x, e.y, e.z),
-                omega: params.omega0,
-            },
+            state: PlantState::initial(&params),
             mass_dropped: false,
         };
         plant.handle_events(t0);
         Ok(plant)
-    }
-
-    /// Current mass: m, or m (1 - mass_drop_fraction) after the drop.
-    pub fn mass(&self) -> f64 {
-        let m = self.params.body.m;
-        if self.mass_dropped {
-            m * (1.0 - self.params.mass_drop_fraction)
-        } else {
-            m
-        }
-    }
-
-    pub fn derivative(&self, x: &PlantState, u: &PlantInputs) -> PlantState {
-        plant_derivative(&self.params, self.mass(), x, u)
-    }
-
-    /// Co-Simulation step: RK4 substeps of at most `solver_step`, R
-    /// re-orthonormalised after each, inputs held.
-    /// On error the plant is left as it was before the call.
-    pub fn do_step(&mut self, t: f64, h: f64, inputs: &PlantInputs) -> Result<(), HeliError> {
-        let before = (self.state, self.mass_dropped);
-        let result = self.advance(t, h, inputs);
-        if result.is_err() {
-            (self.state, self.mass_dropped) = before;
-        }
-        result
-    }
-
-    fn advance(&mut self, t: f64, h: f64, inputs: &PlantInputs) -> Result<(), HeliError> {
-        let max_step = self.params.solver_step;
-        // Inputs are held over the step: the rotor terms are computed once.
-        let loads = Loads::new(&self.params.rotor, inputs);
-        let mut stepper = PlantStepper {
-            plant: self,
-            loads: &loads,
-        };
-        integrator::advance(&mut stepper, t, h, max_step)?;
-        if !self.state.is_finite() {
-            return Err(HeliError::NonFinite {
-                what: "plant state",
-            });
-        }
-        Ok(())
-    }
-
-    pub fn next_event(&self) -> Option<f64> {
-        (!self.mass_dropped && self.params.mass_drop_fraction != 0.0)
-            .then_some(self.params.mass_drop_time)
-    }
-
-    /// Apply the mass drop if `t` has reached it.
-    pub fn handle_events(&mut self, t: f64) {
-        if let Some(te) = self.next_event() {
-            if te <= t + time_eps(t) {
-                self.mass_dropped = true;
-            }
-        }
     }
 
     /// ZYX Euler angles (phi, theta, psi) of R, for plots.
@@ -322,31 +228,138 @@ impl Plant {
     }
 }
 
-struct PlantStepper<'a> {
-    plant: &'a mut Plant,
-    loads: &'a Loads,
-}
+impl Physics for Plant {
+    type Params = PlantParams;
+    type Inputs<T: Real> = PlantInputs<T>;
+    type State<T: Real> = PlantState<T>;
+    /// The rotor terms: the inputs are held over a step.
+    type Held = Loads;
+    /// Whether the mass has dropped.
+    type Discrete = bool;
 
-impl Stepper for PlantStepper<'_> {
-    type Error = HeliError;
+    fn start(params: PlantParams, t0: f64, _u: &PlantInputs) -> Result<Self, HeliError> {
+        Plant::new(params, t0)
+    }
 
-    fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
-        let plant = &*self.plant;
-        let (g, j, mass) = (plant.params.body.g, plant.params.body.j, plant.mass());
-        let mut s = integrator::rk4_step(t, dt, &plant.state, |_, y| {
-            Ok::<_, HeliError>(rigid_body_derivative(g, &j, mass, y, self.loads))
-        })?;
-        s.r = so3::reorthonormalize(&s.r);
-        self.plant.state = s;
-        Ok(())
+    fn validate(params: &PlantParams) -> Result<(), HeliError> {
+        params.validate()
+    }
+
+    #[inline(always)]
+    fn params(&self) -> &PlantParams {
+        &self.params
+    }
+
+    #[inline(always)]
+    fn state(&self) -> &PlantState {
+        &self.state
+    }
+
+    #[inline(always)]
+    fn state_mut(&mut self) -> &mut PlantState {
+        &mut self.state
+    }
+
+    fn discrete(&self) -> bool {
+        self.mass_dropped
+    }
+
+    fn set_discrete(&mut self, dropped: bool) {
+        self.mass_dropped = dropped;
+    }
+
+    #[inline(always)]
+    fn mass(&self) -> f64 {
+        mass(&self.params, self.mass_dropped)
+    }
+
+    fn derivative<T: Real>(&self, x: &PlantState<T>, u: &PlantInputs<T>) -> PlantState<T> {
+        plant_derivative(&self.params, self.mass(), x, u)
+    }
+
+    #[inline(always)]
+    fn hold(&self, u: &PlantInputs) -> Loads {
+        Loads::new(&self.params.rotor, u)
+    }
+
+    #[inline(always)]
+    fn rate(&self, x: &PlantState, loads: &Loads) -> PlantState {
+        let body = &self.params.body;
+        rigid_body_derivative(body.g, &body.j, self.mass(), x, loads)
     }
 
     fn next_event(&self) -> Option<f64> {
-        self.plant.next_event()
+        mass_drop_event(&self.params, self.mass_dropped)
     }
 
     fn handle_events(&mut self, t: f64) {
-        self.plant.handle_events(t);
+        self.mass_dropped = mass_dropped_at(&self.params, self.mass_dropped, t);
+    }
+
+    fn start_inputs() -> PlantInputs {
+        PlantInputs::default()
+    }
+
+    fn zero_inputs() -> PlantInputs {
+        PlantInputs {
+            t_m: 0.0,
+            t_t: 0.0,
+            a_s: 0.0,
+            b_s: 0.0,
+            f_ext: Vector3::zeros(),
+            tau_ext: Vector3::zeros(),
+        }
+    }
+
+    fn inputs_along(u: &PlantInputs, direction: &PlantInputs) -> PlantInputs<Dual64> {
+        let dual = |a: &Vector3<f64>, b: &Vector3<f64>| a.zip_map(b, Dual64::new);
+        PlantInputs {
+            t_m: Dual64::new(u.t_m, direction.t_m),
+            t_t: Dual64::new(u.t_t, direction.t_t),
+            a_s: Dual64::new(u.a_s, direction.a_s),
+            b_s: Dual64::new(u.b_s, direction.b_s),
+            f_ext: dual(&u.f_ext, &direction.f_ext),
+            tau_ext: dual(&u.tau_ext, &direction.tau_ext),
+        }
+    }
+}
+
+/// `[p, v, q, ω]`.
+impl Coordinates<PLANT_COORDINATES> for Plant {
+    fn coordinates(x: &PlantState, q: &Quaternion) -> PlantCoordinates {
+        let mut c = PlantCoordinates::zeros();
+        c.fixed_rows_mut::<3>(0).copy_from(&x.p);
+        c.fixed_rows_mut::<3>(3).copy_from(&x.v);
+        c.fixed_rows_mut::<4>(6).copy_from(q);
+        c.fixed_rows_mut::<3>(10).copy_from(&x.omega);
+        c
+    }
+
+    /// R = R(q/|q|).
+    fn from_coordinates<T: Real>(x: &PlantCoordinates<T>) -> (PlantState<T>, Quaternion<T>) {
+        let q: Quaternion<T> = x.fixed_rows::<4>(6).into_owned();
+        let state = PlantState {
+            p: x.fixed_rows::<3>(0).into_owned(),
+            v: x.fixed_rows::<3>(3).into_owned(),
+            r: so3::rotation_of_quaternion(&q),
+            omega: x.fixed_rows::<3>(10).into_owned(),
+        };
+        (state, q)
+    }
+
+    /// ṗ, v̇, ω̇ as they are, q̇ of (5) in quaternion form.
+    fn coordinate_rate<T: Real>(
+        x: &PlantState<T>,
+        q: &Quaternion<T>,
+        rate: &PlantState<T>,
+    ) -> PlantCoordinates<T> {
+        let mut dx = PlantCoordinates::zeros();
+        dx.fixed_rows_mut::<3>(0).copy_from(&rate.p);
+        dx.fixed_rows_mut::<3>(3).copy_from(&rate.v);
+        dx.fixed_rows_mut::<4>(6)
+            .copy_from(&so3::quaternion_rate(q, &x.omega));
+        dx.fixed_rows_mut::<3>(10).copy_from(&rate.omega);
+        dx
     }
 }
 
@@ -354,6 +367,7 @@ impl Stepper for PlantStepper<'_> {
 #[allow(clippy::field_reassign_with_default)]
 mod tests {
     use super::*;
+    use crate::integrator::Finite;
 
     fn free_inputs() -> PlantInputs {
         // No rotor at all: C, D = 0 as well, so τ = 0.
