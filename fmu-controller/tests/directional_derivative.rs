@@ -11,7 +11,7 @@ use fmi_master::testkit::{self, Point};
 use heli::controller::command_attitude;
 use heli::so3::{exp, rotation_from_euler_zyx};
 use heli::trajectory::paper_reference;
-use heli::{Controller, ControllerParams, Measurement, Plant, PlantParams, RefPoint};
+use heli::{Controller, ControllerParams, Measurement, Physics, Plant, PlantParams, RefPoint};
 use heli_controller::{ControllerModel, STATES};
 use nalgebra::Vector3;
 

@@ -7,7 +7,7 @@
 use fmi_master::raw::{RawFmu, RawInstance, RawState, Version, CS, OK};
 use heli::plant::{Plant, PlantInputs};
 use heli::so3::{exp, hat};
-use heli::PlantParams;
+use heli::{Physics, PlantParams};
 use nalgebra::Matrix3;
 
 fn fmus() -> [RawFmu; 2] {
