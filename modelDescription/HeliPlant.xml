@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="HeliPlant" guid="{ffab7088-f483-5bf5-b7e5-e3056ecf148c}" description="Model-scaled helicopter (X-Cell 60): 6-DOF rigid body with the full nonlinear main/tail-rotor force and torque of Zou (2015), eqs. (3)-(7)" author="HeliFMU" version="0.1.0" generationTool="HeliFMU fmi2-layer" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="heli_plant" canGetAndSetFMUstate="true" canSerializeFMUstate="true" completedIntegratorStepNotNeeded="true" providesDirectionalDerivative="true"/>
-  <CoSimulation modelIdentifier="heli_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" maxOutputDerivativeOrder="1"/>
+  <CoSimulation modelIdentifier="heli_plant" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" maxOutputDerivativeOrder="1"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>

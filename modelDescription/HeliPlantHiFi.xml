@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="2.0" modelName="HeliPlantHiFi" guid="{f484c010-5644-5037-7f2d-2f29ac7803ec}" description="Higher-fidelity model-scaled helicopter (X-Cell 60, Gavrilets 2003): HeliPlant&apos;s rigid body and rotor plus tip-path-plane flapping dynamics, thrust lags and limits, fuselage drag with wind and gusts, sensor noise and latency, each switchable" author="HeliFMU" version="0.1.0" generationTool="HeliFMU fmi2-layer" variableNamingConvention="structured" numberOfEventIndicators="0">
   <ModelExchange modelIdentifier="heli_plant_hifi" canGetAndSetFMUstate="true" canSerializeFMUstate="true" completedIntegratorStepNotNeeded="true" providesDirectionalDerivative="true"/>
-  <CoSimulation modelIdentifier="heli_plant_hifi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" maxOutputDerivativeOrder="1"/>
+  <CoSimulation modelIdentifier="heli_plant_hifi" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true" maxOutputDerivativeOrder="1"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>

@@ -22,7 +22,7 @@ use crate::table::{fnv1a64, FNV_OFFSET};
 pub const MAGIC: &[u8; 8] = b"HELIFMU1";
 /// Raised whenever a model's serialized layout changes, so that bytes from
 /// an older build are refused rather than misread.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 const HEADER: usize = 8 + 4 + 8 + 8;
 const TRAILER: usize = 8;
 

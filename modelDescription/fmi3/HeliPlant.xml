@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="HeliPlant" instantiationToken="{ffab7088-f483-5bf5-b7e5-e3056ecf148c}" description="Model-scaled helicopter (X-Cell 60): 6-DOF rigid body with the full nonlinear main/tail-rotor force and torque of Zou (2015), eqs. (3)-(7)" author="HeliFMU" version="0.1.0" generationTool="HeliFMU fmi3" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="heli_plant" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
-  <CoSimulation modelIdentifier="heli_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" maxOutputDerivativeOrder="1" hasEventMode="false"/>
+  <CoSimulation modelIdentifier="heli_plant" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" maxOutputDerivativeOrder="1" providesIntermediateUpdate="true" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -99,16 +99,16 @@
     <Float64 name="mass_drop_time" valueReference="27" description="time of the mass drop" causality="parameter" variability="fixed" initial="exact" declaredType="s" start="30.0"/>
     <Float64 name="mass_drop_fraction" valueReference="28" description="fraction of m lost at mass_drop_time (0 disables) [1]" causality="parameter" variability="fixed" initial="exact" start="0.4"/>
     <Float64 name="solver_step" valueReference="29" description="largest RK4 substep inside doStep" causality="parameter" variability="fixed" initial="exact" declaredType="s" start="0.001"/>
-    <Float64 name="T_m" valueReference="100" description="main-rotor thrust T_m" causality="input" variability="continuous" declaredType="N" start="80.442"/>
-    <Float64 name="T_t" valueReference="101" description="tail-rotor thrust T_t" causality="input" variability="continuous" declaredType="N" start="6.921"/>
-    <Float64 name="a_s" valueReference="102" description="longitudinal flapping angle a_s" causality="input" variability="continuous" declaredType="rad" start="0.0"/>
-    <Float64 name="b_s" valueReference="103" description="lateral flapping angle b_s" causality="input" variability="continuous" declaredType="rad" start="0.0"/>
-    <Float64 name="F_ext_x" valueReference="104" description="external force x, earth frame" causality="input" variability="continuous" declaredType="N" start="0.0"/>
-    <Float64 name="F_ext_y" valueReference="105" description="external force y, earth frame" causality="input" variability="continuous" declaredType="N" start="0.0"/>
-    <Float64 name="F_ext_z" valueReference="106" description="external force z, earth frame" causality="input" variability="continuous" declaredType="N" start="0.0"/>
-    <Float64 name="tau_ext_x" valueReference="107" description="external torque x, body frame" causality="input" variability="continuous" declaredType="N.m" start="0.0"/>
-    <Float64 name="tau_ext_y" valueReference="108" description="external torque y, body frame" causality="input" variability="continuous" declaredType="N.m" start="0.0"/>
-    <Float64 name="tau_ext_z" valueReference="109" description="external torque z, body frame" causality="input" variability="continuous" declaredType="N.m" start="0.0"/>
+    <Float64 name="T_m" valueReference="100" description="main-rotor thrust T_m" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N" start="80.442"/>
+    <Float64 name="T_t" valueReference="101" description="tail-rotor thrust T_t" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N" start="6.921"/>
+    <Float64 name="a_s" valueReference="102" description="longitudinal flapping angle a_s" causality="input" variability="continuous" intermediateUpdate="true" declaredType="rad" start="0.0"/>
+    <Float64 name="b_s" valueReference="103" description="lateral flapping angle b_s" causality="input" variability="continuous" intermediateUpdate="true" declaredType="rad" start="0.0"/>
+    <Float64 name="F_ext_x" valueReference="104" description="external force x, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N" start="0.0"/>
+    <Float64 name="F_ext_y" valueReference="105" description="external force y, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N" start="0.0"/>
+    <Float64 name="F_ext_z" valueReference="106" description="external force z, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N" start="0.0"/>
+    <Float64 name="tau_ext_x" valueReference="107" description="external torque x, body frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N.m" start="0.0"/>
+    <Float64 name="tau_ext_y" valueReference="108" description="external torque y, body frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N.m" start="0.0"/>
+    <Float64 name="tau_ext_z" valueReference="109" description="external torque z, body frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N.m" start="0.0"/>
     <Float64 name="p_x" valueReference="200" description="position x, earth frame" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
     <Float64 name="p_y" valueReference="201" description="position y, earth frame" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
     <Float64 name="p_z" valueReference="202" description="position z (up), earth frame" causality="output" variability="continuous" initial="calculated" declaredType="m"/>

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <fmiModelDescription fmiVersion="3.0" modelName="HeliPlantHiFi" instantiationToken="{f484c010-5644-5037-7f2d-2f29ac7803ec}" description="Higher-fidelity model-scaled helicopter (X-Cell 60, Gavrilets 2003): HeliPlant&apos;s rigid body and rotor plus tip-path-plane flapping dynamics, thrust lags and limits, fuselage drag with wind and gusts, sensor noise and latency, each switchable" author="HeliFMU" version="0.1.0" generationTool="HeliFMU fmi3" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="heli_plant_hifi" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" needsCompletedIntegratorStep="false"/>
-  <CoSimulation modelIdentifier="heli_plant_hifi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" maxOutputDerivativeOrder="1" hasEventMode="false"/>
+  <CoSimulation modelIdentifier="heli_plant_hifi" canHandleVariableCommunicationStepSize="true" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" maxOutputDerivativeOrder="1" providesIntermediateUpdate="true" hasEventMode="false"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -111,16 +111,16 @@
     <Float64 name="mass_drop_time" valueReference="27" description="time of the mass drop" causality="parameter" variability="fixed" initial="exact" declaredType="s" start="30.0"/>
     <Float64 name="mass_drop_fraction" valueReference="28" description="fraction of m lost at mass_drop_time (0 disables) [1]" causality="parameter" variability="fixed" initial="exact" start="0.4"/>
     <Float64 name="solver_step" valueReference="29" description="largest RK4 substep inside doStep" causality="parameter" variability="fixed" initial="exact" declaredType="s" start="0.001"/>
-    <Float64 name="T_m" valueReference="100" description="main-rotor thrust T_m" causality="input" variability="continuous" declaredType="N" start="80.442"/>
-    <Float64 name="T_t" valueReference="101" description="tail-rotor thrust T_t" causality="input" variability="continuous" declaredType="N" start="6.921"/>
-    <Float64 name="a_s" valueReference="102" description="longitudinal flapping angle a_s" causality="input" variability="continuous" declaredType="rad" start="0.0"/>
-    <Float64 name="b_s" valueReference="103" description="lateral flapping angle b_s" causality="input" variability="continuous" declaredType="rad" start="0.0"/>
-    <Float64 name="F_ext_x" valueReference="104" description="external force x, earth frame" causality="input" variability="continuous" declaredType="N" start="0.0"/>
-    <Float64 name="F_ext_y" valueReference="105" description="external force y, earth frame" causality="input" variability="continuous" declaredType="N" start="0.0"/>
-    <Float64 name="F_ext_z" valueReference="106" description="external force z, earth frame" causality="input" variability="continuous" declaredType="N" start="0.0"/>
-    <Float64 name="tau_ext_x" valueReference="107" description="external torque x, body frame" causality="input" variability="continuous" declaredType="N.m" start="0.0"/>
-    <Float64 name="tau_ext_y" valueReference="108" description="external torque y, body frame" causality="input" variability="continuous" declaredType="N.m" start="0.0"/>
-    <Float64 name="tau_ext_z" valueReference="109" description="external torque z, body frame" causality="input" variability="continuous" declaredType="N.m" start="0.0"/>
+    <Float64 name="T_m" valueReference="100" description="main-rotor thrust T_m" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N" start="80.442"/>
+    <Float64 name="T_t" valueReference="101" description="tail-rotor thrust T_t" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N" start="6.921"/>
+    <Float64 name="a_s" valueReference="102" description="longitudinal flapping angle a_s" causality="input" variability="continuous" intermediateUpdate="true" declaredType="rad" start="0.0"/>
+    <Float64 name="b_s" valueReference="103" description="lateral flapping angle b_s" causality="input" variability="continuous" intermediateUpdate="true" declaredType="rad" start="0.0"/>
+    <Float64 name="F_ext_x" valueReference="104" description="external force x, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N" start="0.0"/>
+    <Float64 name="F_ext_y" valueReference="105" description="external force y, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N" start="0.0"/>
+    <Float64 name="F_ext_z" valueReference="106" description="external force z, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N" start="0.0"/>
+    <Float64 name="tau_ext_x" valueReference="107" description="external torque x, body frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N.m" start="0.0"/>
+    <Float64 name="tau_ext_y" valueReference="108" description="external torque y, body frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N.m" start="0.0"/>
+    <Float64 name="tau_ext_z" valueReference="109" description="external torque z, body frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="N.m" start="0.0"/>
     <Float64 name="p_x" valueReference="200" description="position x, earth frame" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
     <Float64 name="p_y" valueReference="201" description="position y, earth frame" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
     <Float64 name="p_z" valueReference="202" description="position z (up), earth frame" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
@@ -182,9 +182,9 @@
     <Float64 name="noise_omega" valueReference="49" description="body-rate noise standard deviation (Co-Simulation only; 0 disables)" causality="parameter" variability="fixed" initial="exact" declaredType="rad/s" start="0.0"/>
     <Float64 name="latency" valueReference="50" description="output latency, quantised to communication points (Co-Simulation only; 0 disables)" causality="parameter" variability="fixed" initial="exact" declaredType="s" start="0.0"/>
     <Int32 name="noise_seed" valueReference="51" description="seed of the sensor noise" causality="parameter" variability="fixed" initial="exact" min="0" max="2147483647" start="2"/>
-    <Float64 name="wind_x" valueReference="110" description="wind velocity x, earth frame" causality="input" variability="continuous" declaredType="m/s" start="0.0"/>
-    <Float64 name="wind_y" valueReference="111" description="wind velocity y, earth frame" causality="input" variability="continuous" declaredType="m/s" start="0.0"/>
-    <Float64 name="wind_z" valueReference="112" description="wind velocity z (up), earth frame" causality="input" variability="continuous" declaredType="m/s" start="0.0"/>
+    <Float64 name="wind_x" valueReference="110" description="wind velocity x, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m/s" start="0.0"/>
+    <Float64 name="wind_y" valueReference="111" description="wind velocity y, earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m/s" start="0.0"/>
+    <Float64 name="wind_z" valueReference="112" description="wind velocity z (up), earth frame" causality="input" variability="continuous" intermediateUpdate="true" declaredType="m/s" start="0.0"/>
     <Float64 name="gust_x" valueReference="226" description="turbulence gust x, earth frame (piecewise constant)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <Float64 name="gust_y" valueReference="227" description="turbulence gust y, earth frame (piecewise constant)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <Float64 name="gust_z" valueReference="228" description="turbulence gust z, earth frame (piecewise constant)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>

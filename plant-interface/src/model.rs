@@ -7,9 +7,11 @@
 //! derivative rows, whose order is the states'.
 
 use fmi_core::{
-    spread_seed, DefaultExperiment, Model, ModelError, ModelInfo, ValueReference, Variable,
+    spread_seed, Causality, DefaultExperiment, InputSource, Model, ModelError, ModelInfo,
+    ValueReference, VarType, Variable,
 };
-use heli::plant::{Coordinates, Physics, PlantState};
+use heli::integrator::time_eps;
+use heli::plant::{Coordinates, Physics, PlantState, StageInputs};
 use heli::{Dual64, Real};
 use nalgebra::SVector;
 use serde::de::DeserializeOwned;
@@ -137,6 +139,11 @@ pub struct PlantModel<F: PlantFmu<N>, const N: usize> {
     /// Model Exchange time (Co-Simulation time is the layer's).
     time: f64,
     initialized: bool,
+    /// The inputs' time derivatives of orders 1 and 2 at the current
+    /// communication point (FMI 2.0 input derivatives), for the next step.
+    input_rates: [Inputs<F, N>; 2],
+    /// Some input derivative is not zero: the next step extrapolates.
+    extrapolating: bool,
 }
 
 impl<F: PlantFmu<N>, const N: usize> Clone for PlantModel<F, N> {
@@ -149,6 +156,8 @@ impl<F: PlantFmu<N>, const N: usize> Clone for PlantModel<F, N> {
             attitude: self.attitude,
             time: self.time,
             initialized: self.initialized,
+            input_rates: self.input_rates,
+            extrapolating: self.extrapolating,
         }
     }
 
@@ -162,6 +171,8 @@ impl<F: PlantFmu<N>, const N: usize> Clone for PlantModel<F, N> {
         self.attitude = source.attitude;
         self.time = source.time;
         self.initialized = source.initialized;
+        self.input_rates = source.input_rates;
+        self.extrapolating = source.extrapolating;
     }
 }
 
@@ -220,6 +231,38 @@ impl<F: PlantFmu<N>, const N: usize> PlantModel<F, N> {
         }
     }
 
+    /// The inputs `s` after the communication point: u + u' s + u'' s²/2
+    /// of the inputs `u0` and their derivatives `rates`, into `u`.
+    fn extrapolated(u0: &Inputs<F, N>, rates: &[Inputs<F, N>; 2], s: f64, u: &mut Inputs<F, N>) {
+        let half_s2 = 0.5 * s * s;
+        let (mut x0, [mut d1, mut d2]) = (*u0, *rates);
+        for vr in real_inputs(F::INFO.variables) {
+            let slots = (
+                Self::input_slot(&mut x0, vr),
+                Self::input_slot(&mut d1, vr),
+                Self::input_slot(&mut d2, vr),
+                Self::input_slot(u, vr),
+            );
+            if let (Some(x), Some(d1), Some(d2), Some(out)) = slots {
+                *out = *x + *d1 * s + *d2 * half_s2;
+            }
+        }
+    }
+
+    /// After a step from `t` over `h` (or one failed: nothing changes).
+    fn stepped(
+        &mut self,
+        t: f64,
+        h: f64,
+        result: Result<(), heli::HeliError>,
+    ) -> Result<(), ModelError> {
+        result.map_err(ModelError::from_display)?;
+        self.extras.stepped(t + h, &self.plant);
+        self.time = t + h;
+        self.attitude.follow_r();
+        Ok(())
+    }
+
     fn unknown(vr: ValueReference) -> ModelError {
         ModelError::unknown(F::INFO.model_identifier, vr)
     }
@@ -255,6 +298,8 @@ where
     const NUMBER_OF_STATES: usize = N;
     const PROVIDES_DIRECTIONAL_DERIVATIVE: bool = true;
     const MAX_OUTPUT_DERIVATIVE_ORDER: i32 = 1;
+    const MAX_INPUT_DERIVATIVE_ORDER: i32 = 2;
+    const INTERMEDIATE_INPUTS: bool = true;
 
     fn new() -> Self {
         let params = Params::<F, N>::default();
@@ -268,6 +313,8 @@ where
             attitude: Attitude::default(),
             time: 0.0,
             initialized: false,
+            input_rates: [F::Physics::zero_inputs(); 2],
+            extrapolating: false,
         }
     }
 
@@ -320,12 +367,56 @@ where
 
     fn do_step(&mut self, t: f64, h: f64) -> Result<(), ModelError> {
         // A failed step leaves the plant as it was (the core's contract).
-        self.plant
-            .do_step(t, h, &self.inputs)
-            .map_err(ModelError::from_display)?;
-        self.extras.stepped(t + h, &self.plant);
-        self.time = t + h;
-        self.attitude.follow_r();
+        if !self.extrapolating {
+            let result = self.plant.do_step(t, h, &self.inputs);
+            return self.stepped(t, h, result);
+        }
+        // The inputs over the step from their derivatives at t, which hold
+        // for this step only: a master sets them anew.
+        let (u0, rates) = (self.inputs, self.input_rates);
+        let mut stages = Stages::<F::Physics, _>::new(*self.plant.params(), u0, t, |ts, u| {
+            Self::extrapolated(&u0, &rates, ts - t, u)
+        });
+        let result = self.plant.step(t, h, &mut stages);
+        self.input_rates = [F::Physics::zero_inputs(); 2];
+        self.extrapolating = false;
+        self.stepped(t, h, result)
+    }
+
+    fn do_step_intermediate(
+        &mut self,
+        t: f64,
+        h: f64,
+        source: &mut dyn InputSource,
+    ) -> Result<(), ModelError> {
+        // The master's inputs at the RK4 stage times after t (FMI 3.0
+        // Intermediate Update Mode), asked once per time, in increasing
+        // order; the values set last remain the inputs.
+        let mut stages =
+            Stages::<F::Physics, _>::new(*self.plant.params(), self.inputs, t, |ts, u| {
+                source.inputs_at(ts, &mut |vr, x| {
+                    if let Some(slot) = Self::input_slot(u, vr) {
+                        *slot = x;
+                    }
+                })
+            });
+        let result = self.plant.step(t, h, &mut stages);
+        let last = stages.inputs;
+        self.stepped(t, h, result)?;
+        self.inputs = last;
+        Ok(())
+    }
+
+    fn set_input_derivative(
+        &mut self,
+        vr: ValueReference,
+        order: i32,
+        value: f64,
+    ) -> Result<(), ModelError> {
+        let slot = Self::input_slot(&mut self.input_rates[order as usize - 1], vr)
+            .ok_or_else(|| Self::unknown(vr))?;
+        *slot = value;
+        self.extrapolating |= value != 0.0;
         Ok(())
     }
 
@@ -412,6 +503,51 @@ where
             *o = y.eps;
         }
         Ok(())
+    }
+}
+
+/// The value references of the Real inputs of `vars`.
+fn real_inputs(vars: &'static [Variable]) -> impl Iterator<Item = ValueReference> {
+    vars.iter()
+        .filter(|v| v.causality == Causality::Input && v.var_type == VarType::Real)
+        .map(|v| v.value_reference)
+}
+
+/// The inputs at the RK4 stage times of a step, for a plant with the
+/// parameters `params`: `give` writes the inputs at a time into the ones it
+/// is given (their extrapolation from the input derivatives, or the
+/// master's intermediate update). Each time's are held once for the
+/// physics and kept: a substep's two middle stages, and its end and the
+/// next substep's start, share them.
+struct Stages<P: Physics, G> {
+    params: P::Params,
+    inputs: P::Inputs<f64>,
+    held: P::Held,
+    time: f64,
+    give: G,
+}
+
+impl<P: Physics, G: FnMut(f64, &mut P::Inputs<f64>)> Stages<P, G> {
+    /// At the step's start `t`, where the inputs are `inputs`.
+    fn new(params: P::Params, inputs: P::Inputs<f64>, t: f64, give: G) -> Self {
+        Stages {
+            held: P::hold(&params, &inputs),
+            params,
+            inputs,
+            time: t,
+            give,
+        }
+    }
+}
+
+impl<P: Physics, G: FnMut(f64, &mut P::Inputs<f64>)> StageInputs<P::Held> for Stages<P, G> {
+    fn at(&mut self, t: f64) -> &P::Held {
+        if (t - self.time).abs() > time_eps(t) {
+            (self.give)(t, &mut self.inputs);
+            self.held = P::hold(&self.params, &self.inputs);
+            self.time = t;
+        }
+        &self.held
     }
 }
 

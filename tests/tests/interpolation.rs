@@ -251,15 +251,22 @@ fn input_derivative_misuse_is_an_error_with_a_message_and_changes_nothing() {
         assert_eq!(inst.do_step(0.0, 0.01), OK);
         assert_eq!(internal(&inst), held, "{named}");
     }
-    // Model Exchange has no input derivatives, nor has the plant.
+    // Model Exchange has no input derivatives; the plant takes orders 1, 2.
     let me = fmu.instantiate("me", ME);
     assert_eq!(me.set_input_derivatives(&[100], &[1], &[0.5]), ERROR);
     let plant_fmu = plant(Version::Fmi2);
     let p = flying(&plant_fmu);
+    assert_eq!(
+        p.set_input_derivatives(&[100, 101], &[1, 2], &[0.5, 0.1]),
+        OK
+    );
     p.log.clear();
-    assert_eq!(p.set_input_derivatives(&[100], &[1], &[0.5]), ERROR);
+    assert_eq!(p.set_input_derivatives(&[100], &[3], &[0.5]), ERROR);
     let e = p.log.errors().pop().unwrap_or_default();
-    assert!(e.contains("canInterpolateInputs=\"false\""), "{e}");
+    assert!(
+        e.contains("order 3 for 'T_m' (vr 100) is outside 1..=2"),
+        "{e}"
+    );
 }
 
 /// The FMI 3.0 controller with the master's intermediate-update callback,
@@ -409,9 +416,9 @@ fn fmi3_intermediate_variables_are_the_controllers_real_inputs() {
         ),
         (
             &plant(Version::Fmi3),
-            Some(&[100][..]),
-            1,
-            "has no intermediate variables",
+            Some(&[100, 0][..]),
+            2,
+            "'m' (vr 0) is not an intermediate variable",
         ),
     ] {
         rec.clear();
@@ -433,4 +440,149 @@ fn fmi3_intermediate_variables_are_the_controllers_real_inputs() {
     );
     assert_eq!(called, 0);
     assert_eq!(internal(&inst), internal(&held_inst));
+}
+
+/// A smooth history of the plant's rotor commands T_m, T_t, a_s, b_s, and
+/// its first derivative.
+fn commands_at(t: f64) -> ([f64; 4], [f64; 4]) {
+    let (a, b, c, d) = (2.0 * t, 3.0 * t, 1.7 * t, 2.3 * t);
+    (
+        [
+            80.4 + 3.0 * a.sin(),
+            6.9 + 0.5 * b.sin(),
+            0.02 * c.sin(),
+            -0.0076 + 0.02 * d.cos(),
+        ],
+        [
+            6.0 * a.cos(),
+            1.5 * b.cos(),
+            0.034 * c.cos(),
+            -0.046 * d.sin(),
+        ],
+    )
+}
+
+/// The plant's outputs p, v, R, ω after `stop` s driven by the history:
+/// Model Exchange with RK4 at 0.1 ms, the commands exact at every stage
+/// (the reference).
+fn driven_exactly(fmu: &RawFmu, stop: f64) -> Vec<f64> {
+    let inst = fmu.instantiate("exact", ME);
+    assert_eq!(inst.setup_experiment(None, 0.0, Some(stop)), OK);
+    assert_eq!(inst.enter_initialization_mode(), OK);
+    assert_eq!(inst.exit_initialization_mode(), OK);
+    let mut info = fmi_master::sys::fmi2EventInfo::default();
+    assert_eq!(inst.new_discrete_states(Some(&mut info)), OK);
+    assert_eq!(inst.enter_continuous_time_mode(), OK);
+    let n = fmu.n_states;
+    let mut x = vec![0.0; n];
+    assert_eq!(inst.get_continuous_states(Some(&mut x), n), OK);
+    let rate = |t: f64, x: &[f64]| {
+        assert_eq!(inst.set_time(t), OK);
+        assert_eq!(inst.set_continuous_states(Some(x), n), OK);
+        assert_eq!(inst.set_real(&PLANT_INPUTS, &commands_at(t).0), OK);
+        let mut dx = vec![0.0; n];
+        assert_eq!(inst.get_derivatives(Some(&mut dx), n), OK);
+        dx
+    };
+    let h = 1e-4;
+    let steps = (stop / h).round() as usize;
+    for k in 0..steps {
+        let t = k as f64 * h;
+        let shifted = |x: &[f64], d: &[f64], s: f64| -> Vec<f64> {
+            x.iter().zip(d).map(|(a, b)| a + s * b).collect()
+        };
+        let k1 = rate(t, &x);
+        let k2 = rate(t + 0.5 * h, &shifted(&x, &k1, 0.5 * h));
+        let k3 = rate(t + 0.5 * h, &shifted(&x, &k2, 0.5 * h));
+        let k4 = rate(t + h, &shifted(&x, &k3, h));
+        for i in 0..n {
+            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+        }
+    }
+    assert_eq!(inst.set_continuous_states(Some(&x), n), OK);
+    outputs(&inst)
+}
+
+/// How the plant's commands reach it between communication points.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Commands {
+    Held,
+    /// FMI 2.0: fmi2SetRealInputDerivatives of order 1 at each point.
+    Derivatives,
+    /// FMI 3.0: set by the master in each intermediate-update callback,
+    /// extrapolated to first order as the FMI 2.0 plant does itself.
+    Intermediate,
+}
+
+/// The plant in Co-Simulation at the step `h` to `stop`, its commands at
+/// each communication point from the history: its outputs at `stop` and
+/// the times it asked for its inputs inside the steps.
+fn driven_in_steps(fmu: &RawFmu, stop: f64, h: f64, how: Commands) -> (Vec<f64>, Vec<f64>) {
+    let rec = std::sync::Arc::new(Recorder::default());
+    let inst = match how {
+        Commands::Intermediate => fmu
+            .instantiate_intermediate(c"plant", Some(&PLANT_INPUTS), 4, &rec)
+            .expect("instantiate with the callback"),
+        _ => fmu.instantiate("plant", CS),
+    };
+    assert_eq!(inst.setup_experiment(None, 0.0, Some(stop)), OK);
+    assert_eq!(inst.enter_initialization_mode(), OK);
+    assert_eq!(inst.exit_initialization_mode(), OK);
+    let mut asked = Vec::new();
+    for k in 0..(stop / h).round() as usize {
+        let t = k as f64 * h;
+        let (u, du) = commands_at(t);
+        assert_eq!(inst.set_real(&PLANT_INPUTS, &u), OK);
+        let status = match how {
+            Commands::Held => inst.do_step(t, h),
+            Commands::Derivatives => {
+                assert_eq!(inst.set_input_derivatives(&PLANT_INPUTS, &[1; 4], &du), OK);
+                inst.do_step(t, h)
+            }
+            Commands::Intermediate => {
+                inst.do_step_intermediate(t, h, &mut |update: IntermediateUpdate, inst| {
+                    let s = update.time - t;
+                    asked.push(update.time);
+                    let moved: Vec<f64> = (0..4).map(|i| u[i] + du[i] * s).collect();
+                    assert_eq!(inst.set_real(&PLANT_INPUTS, &moved), OK);
+                })
+            }
+        };
+        assert_eq!(status, OK, "{how:?} at {t}: {:?}", inst.log.errors());
+    }
+    (outputs(&inst), asked)
+}
+
+#[test]
+fn a_plant_follows_its_commands_between_communication_points_with_input_derivatives() {
+    let stop = 2.0;
+    for id in ["heli_plant", "heli_plant_hifi"] {
+        let reference = driven_exactly(&load(id, Version::Fmi2), stop);
+        // The distance from the reference in p (m), v (m/s) and ω (rad/s).
+        let distance = |y: &[f64]| {
+            [0..3, 3..6, 15..18]
+                .map(|r| r.map(|i| (y[i] - reference[i]).powi(2)).sum::<f64>().sqrt())
+        };
+        for h in [0.005, 0.01] {
+            let (held, _) = driven_in_steps(&load(id, Version::Fmi2), stop, h, Commands::Held);
+            let (moving, _) =
+                driven_in_steps(&load(id, Version::Fmi2), stop, h, Commands::Derivatives);
+            let (asked_for, times) =
+                driven_in_steps(&load(id, Version::Fmi3), stop, h, Commands::Intermediate);
+            // The same extrapolation, by the FMU (FMI 2.0) or the master.
+            assert_eq!(moving, asked_for, "{id} at {h}");
+            let (d_held, d_moving) = (distance(&held), distance(&moving));
+            eprintln!("{id} at {h} s: held {d_held:?}, input derivatives {d_moving:?}");
+            for k in 0..3 {
+                assert!(
+                    d_moving[k] * 10.0 < d_held[k],
+                    "{id} at {h} s: {d_moving:?} not ten times closer than {d_held:?}"
+                );
+            }
+            // Asked at each substep's middle and end, once each, in order.
+            let per_step = 2 * (h / 1e-3).round() as usize;
+            assert_eq!(times.len(), per_step * (stop / h).round() as usize);
+            assert!(times.windows(2).all(|w| w[0] < w[1]));
+        }
+    }
 }

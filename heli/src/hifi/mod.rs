@@ -254,7 +254,7 @@ impl Physics for HiFiPlant {
         }
     }
 
-    fn hold(&self, u: &HiFiInputs) -> HiFiInputs {
+    fn hold(_params: &HiFiParams, u: &HiFiInputs) -> HiFiInputs {
         *u
     }
 

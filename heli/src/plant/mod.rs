@@ -278,8 +278,8 @@ impl Physics for Plant {
     }
 
     #[inline(always)]
-    fn hold(&self, u: &PlantInputs) -> Loads {
-        Loads::new(&self.params.rotor, u)
+    fn hold(params: &PlantParams, u: &PlantInputs) -> Loads {
+        Loads::new(&params.rotor, u)
     }
 
     #[inline(always)]

@@ -51,8 +51,9 @@ pub trait Physics: Clone {
 
     /// The states' time derivative at `x` with inputs `u`.
     fn derivative<T: Real>(&self, x: &Self::State<T>, u: &Self::Inputs<T>) -> Self::State<T>;
-    /// What [`Physics::rate`] takes of the inputs `u`.
-    fn hold(&self, u: &Self::Inputs<f64>) -> Self::Held;
+    /// What [`Physics::rate`] takes of the inputs `u` (of a plant with the
+    /// parameters `params`).
+    fn hold(params: &Self::Params, u: &Self::Inputs<f64>) -> Self::Held;
     /// [`Physics::derivative`] at `x` of the inputs `held` was made of.
     fn rate(&self, x: &Self::State<f64>, held: &Self::Held) -> Self::State<f64>;
 
@@ -72,7 +73,7 @@ pub trait Physics: Clone {
     /// Co-Simulation step from `t` over `h`, the inputs `u` held.
     /// On error the plant is left as it was before the call.
     fn do_step(&mut self, t: f64, h: f64, u: &Self::Inputs<f64>) -> Result<(), HeliError> {
-        let held = self.hold(u);
+        let held = Self::hold(self.params(), u);
         self.step(t, h, &mut Held(held))
     }
 
@@ -237,7 +238,7 @@ mod tests {
         let (mut held, mut recorded) = (plant.clone(), plant);
         held.do_step(0.0, 2e-3, u).unwrap();
         let mut inputs = Recorded {
-            held: recorded.hold(u),
+            held: P::hold(recorded.params(), u),
             times: vec![],
         };
         recorded.step(0.0, 2e-3, &mut inputs).unwrap();
