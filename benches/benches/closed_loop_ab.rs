@@ -38,18 +38,30 @@ fn main() {
             std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         Fmu::load_with_model_description(&lib, &xml)
     };
-    let base = (
-        load(
-            base_dir.join("libheli_controller.so"),
-            &base_xml,
-            "HeliController",
-        ),
-        load(base_dir.join("libheli_plant.so"), &base_xml, "HeliPlant"),
-    );
-    let cand = (
-        load(controller_path(), &checked_in, "HeliController"),
-        load(plant_path(), &checked_in, "HeliPlant"),
-    );
+    let cand_first = std::env::var_os("HELI_AB_CAND_FIRST").is_some();
+    let load_base = || {
+        (
+            load(
+                base_dir.join("libheli_controller.so"),
+                &base_xml,
+                "HeliController",
+            ),
+            load(base_dir.join("libheli_plant.so"), &base_xml, "HeliPlant"),
+        )
+    };
+    let load_cand = || {
+        (
+            load(controller_path(), &checked_in, "HeliController"),
+            load(plant_path(), &checked_in, "HeliPlant"),
+        )
+    };
+    let (base, cand) = if cand_first {
+        let c = load_cand();
+        (load_base(), c)
+    } else {
+        let b = load_base();
+        (b, load_cand())
+    };
     let n = (stop / STEP).round() as u64;
     let mut totals = [Vec::new(), Vec::new()];
     let mut slice_ratios = Vec::new();

@@ -398,11 +398,20 @@ impl ControllerModel {
     }
 
     /// Before initialisation the controller follows the parameters.
+    #[inline(always)]
     fn sync_params(&mut self) -> Result<(), ModelError> {
         if !self.initialized {
-            self.controller = Controller::new(self.configured_params()?, self.time)
-                .map_err(ModelError::from_display)?;
+            self.restart()?;
         }
+        Ok(())
+    }
+
+    /// The controller anew from the parameters (out of line: once a run).
+    #[cold]
+    #[inline(never)]
+    fn restart(&mut self) -> Result<(), ModelError> {
+        self.controller = Controller::new(self.configured_params()?, self.time)
+            .map_err(ModelError::from_display)?;
         Ok(())
     }
 
