@@ -32,7 +32,8 @@ from typing import Any
 from heli_cosim.campaign import engine, spec, validate
 from heli_cosim.cosim import initialize, run_cosim
 from heli_cosim.fmi import Interface
-from heli_cosim.instances import Instance, prepare
+from heli_cosim.instances import Instance
+from heli_cosim.setup import prepare
 from heli_cosim.summary import kappa_f, summarize
 
 ROOT = Path(__file__).resolve().parent.parent

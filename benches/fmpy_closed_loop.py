@@ -25,9 +25,18 @@ import statistics
 import time
 from pathlib import Path
 
-from heli_cosim.cosim import MAX_INPUT_DERIVATIVES, CsLoop, cosim_instances, experiment_times, input_derivative_order
+from heli_cosim.cosim import (
+    MAX_INPUT_DERIVATIVES,
+    CsExperiment,
+    CsLoop,
+    Master,
+    cosim_instances,
+    experiment_times,
+    input_derivative_order,
+)
 from heli_cosim.fmi import FmiVersion, Interface
-from heli_cosim.instances import instance_pair, prepare
+from heli_cosim.instances import instance_pair
+from heli_cosim.setup import prepare
 
 ROOT = Path(__file__).resolve().parent.parent
 #: the functions the loop calls every step, by FMI version
@@ -62,7 +71,8 @@ def run(setup, start, stop, step, order):
     """One CS run of heli-cosim's loop; returns (wall time of the loop, final p_z)."""
     with instance_pair(setup, Interface.CO_SIMULATION) as (ctrl, plant):
         t0 = time.perf_counter()
-        names, data = cosim_instances(ctrl, plant, setup, start, stop, step, 0.01, input_derivatives=order)
+        experiment = CsExperiment(start, stop, step, 0.01, order, Master.FMPY)
+        names, data = cosim_instances(ctrl, plant, setup, experiment)
         wall = time.perf_counter() - t0
     return wall, data[-1, names.index("p_z")]
 
@@ -80,7 +90,7 @@ def interleaved(setup, start, stop, step, order, null: ReturnsAtOnce):
         null.stand_in_for(stand_in[0])
         null.stand_in_for(stand_in[1])
         loops = [
-            CsLoop(*pair, setup, start, stop, step, 0.01, input_derivatives=order) for pair in (real, stand_in)
+            CsLoop(*pair, setup, CsExperiment(start, stop, step, 0.01, order, Master.FMPY)) for pair in (real, stand_in)
         ]
         totals, shares, i = [0.0, 0.0], [], 0
         while not loops[0].done:

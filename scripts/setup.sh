@@ -6,8 +6,9 @@
 # and glibc and QEMU to test it; for macOS the two Rust targets and zig with
 # cargo-zigbuild (PyPI, in .venv) to build them (each platform unless
 # HELI_FMU_PLATFORMS leaves it out); and a Python virtual environment (.venv)
-# with fmpy, libcosimpy and the runner; Chromium for the report tests. Idempotent, and quiet where nothing
-# is missing.
+# with fmpy, libcosimpy, the runner and its native master (heli-cosim-native,
+# built from this workspace by maturin); Chromium for the report tests.
+# Idempotent, and quiet where nothing is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -83,10 +84,14 @@ if [ ! -x .venv/bin/python ]; then
   python3 -m venv .venv
 fi
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e 'runner[test]' libcosimpy
+.venv/bin/python -m pip install -q -e 'runner[test]' libcosimpy maturin==1.16.0
+# The native master, a Python extension built from heli-cosim-native/ (cargo
+# finds nothing to rebuild when it is current); maturin's build backend runs
+# the maturin of .venv/bin.
+PATH="$PWD/.venv/bin:$PATH" .venv/bin/python -m pip install -q --no-build-isolation ./heli-cosim-native
 if wants x86_64-darwin || wants aarch64-darwin; then
   # zig compiles fmi-sys's C shim for macOS and provides libSystem's stub;
   # the versions build-fmu's macOS builds were checked with.
   .venv/bin/python -m pip install -q ziglang==0.17.1 cargo-zigbuild==0.24.1
 fi
-echo "setup: ok ($(.venv/bin/python -c 'import fmpy; print("fmpy", fmpy.__version__)'))"
+echo "setup: ok ($(.venv/bin/python -c 'import fmpy, heli_cosim_native; print("fmpy", fmpy.__version__, "+ heli_cosim_native")'))"

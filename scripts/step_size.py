@@ -19,7 +19,7 @@ from pathlib import Path
 import heli_cosim
 from heli_cosim.agreement import cosim_agreement
 from heli_cosim.cosim import input_derivative_order
-from heli_cosim.instances import prepare
+from heli_cosim.setup import prepare
 
 ROOT = Path(__file__).resolve().parent.parent
 

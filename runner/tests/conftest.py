@@ -6,6 +6,8 @@ import pytest
 sys.path.insert(0, os.path.dirname(__file__))
 
 from heli_cosim.connections import load_side  # noqa: E402
+from heli_cosim.cosim import Master  # noqa: E402
+from heli_cosim.testing import skip_unless_ci  # noqa: E402
 
 from fakes import controller_variables, plant_variables, write_md, write_md3  # noqa: E402
 
@@ -44,3 +46,27 @@ def me_sides3(tmp_path):
     c = write_md3(tmp_path / "mc3" / "modelDescription.xml", "heli_controller", controller_variables(), n_states=1)
     p = write_md3(tmp_path / "mp3" / "modelDescription.xml", "heli_plant", plant_variables(), n_states=1)
     return load_side(c, "controller"), load_side(p, "plant")
+
+
+def _native_built() -> None:
+    try:
+        import heli_cosim_native  # noqa: F401
+    except ImportError:
+        skip_unless_ci("heli_cosim_native is not built (scripts/setup.sh builds it)")
+
+
+@pytest.fixture(params=list(Master), ids=lambda m: m.value)
+def master(request):
+    """Each master in turn (the native one needs heli_cosim_native built)."""
+    if request.param is Master.NATIVE:
+        _native_built()
+    return request.param
+
+
+@pytest.fixture
+def native():
+    """heli_cosim_native (built, else the test says so)."""
+    _native_built()
+    import heli_cosim_native
+
+    return heli_cosim_native

@@ -3,6 +3,7 @@ duck-typed CS slaves / ME models that log every call."""
 
 from __future__ import annotations
 
+import ctypes
 import math
 import os
 import xml.etree.ElementTree as ET
@@ -590,11 +591,133 @@ class Fmi3Facade:
         return self.fmu2.newDiscreteStates()
 
 
+# ---------------------------------------------------------------- C functions
+
+_C = ctypes.c_void_p
+_VRS, _REALS, _ORDERS = ctypes.POINTER(ctypes.c_uint), ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_int)
+_FLAGS = ctypes.POINTER(ctypes.c_bool)
+
+
+def _status(call):
+    """A C function's body: 0, or 3 (Error) for an exception (kept on the table)."""
+
+    def body(table, *args):
+        try:
+            call(*args)
+            return 0
+        except Exception as e:  # noqa: BLE001 - an FMU's Error, as a C function returns it
+            table.errors.append(e)
+            return 3
+
+    return body
+
+
+class CFunctions:
+    """A double's C functions, as fmpy's FMU objects hold them (`_functions`,
+    and an integer `component`), so that the native master can drive it:
+    ctypes callbacks into the double's fmpy-named methods, which log the calls
+    as the fmpy master's do. An exception there is the function's Error
+    status (kept in `errors`)."""
+
+    def __init__(self, fmu, version):
+        self.errors: list[Exception] = []
+        t = ctypes.CFUNCTYPE
+        vrs = lambda vr, n: [vr[i] for i in range(n)]  # noqa: E731
+
+        def get(read):
+            def call(c, vr, n, value, *_):
+                for i, x in enumerate(read(vrs(vr, n))):
+                    value[i] = x
+
+            return call
+
+        def get_derivatives(read):
+            def call(c, vr, n, order, value, *_):
+                for i, x in enumerate(read(vrs(vr, n), [order[i] for i in range(n)])):
+                    value[i] = x
+
+            return call
+
+        def states(method):
+            return lambda c, x, n: method(x, n)
+
+        if version == 2:
+            specs = {
+                "fmi2GetReal": (t(ctypes.c_int, _C, _VRS, ctypes.c_size_t, _REALS), get(fmu.getReal)),
+                "fmi2SetReal": (
+                    t(ctypes.c_int, _C, _VRS, ctypes.c_size_t, _REALS),
+                    lambda c, vr, n, value: fmu.setReal(vrs(vr, n), [value[i] for i in range(n)]),
+                ),
+                "fmi2DoStep": (t(ctypes.c_int, _C, ctypes.c_double, ctypes.c_double, ctypes.c_int),
+                               lambda c, t_, h, _: fmu.doStep(t_, h)),
+                "fmi2GetRealOutputDerivatives": (
+                    t(ctypes.c_int, _C, _VRS, ctypes.c_size_t, _ORDERS, _REALS),
+                    get_derivatives(lambda v, o: fmu.getRealOutputDerivatives(v, o)),
+                ),
+                "fmi2SetRealInputDerivatives": (
+                    t(ctypes.c_int, _C, _VRS, ctypes.c_size_t, _ORDERS, _REALS),
+                    lambda c, vr, n, order, value: fmu.setRealInputDerivatives(
+                        vrs(vr, n), [order[i] for i in range(n)], [value[i] for i in range(n)]
+                    ),
+                ),
+                "fmi2SetTime": (t(ctypes.c_int, _C, ctypes.c_double), lambda c, t_: fmu.setTime(t_)),
+                "fmi2SetContinuousStates": (
+                    t(ctypes.c_int, _C, _REALS, ctypes.c_size_t), states(lambda x, n: fmu.setContinuousStates(x, n))
+                ),
+                "fmi2GetDerivatives": (
+                    t(ctypes.c_int, _C, _REALS, ctypes.c_size_t), states(lambda x, n: fmu.getDerivatives(x, n))
+                ),
+            }
+        else:
+
+            def do_step(c, t_, h, _, event, terminate, early, last):
+                event[0], terminate[0], early[0], last[0] = fmu.doStep(t_, h)
+
+            specs = {
+                "fmi3GetFloat64": (t(ctypes.c_int, _C, _VRS, ctypes.c_size_t, _REALS, ctypes.c_size_t),
+                                   get(fmu.getFloat64)),
+                "fmi3SetFloat64": (
+                    t(ctypes.c_int, _C, _VRS, ctypes.c_size_t, _REALS, ctypes.c_size_t),
+                    lambda c, vr, n, value, _: fmu.setFloat64(vrs(vr, n), [value[i] for i in range(n)]),
+                ),
+                "fmi3DoStep": (
+                    t(ctypes.c_int, _C, ctypes.c_double, ctypes.c_double, ctypes.c_bool, _FLAGS, _FLAGS, _FLAGS,
+                      _REALS),
+                    do_step,
+                ),
+                "fmi3GetOutputDerivatives": (
+                    t(ctypes.c_int, _C, _VRS, ctypes.c_size_t, _ORDERS, _REALS, ctypes.c_size_t),
+                    get_derivatives(lambda v, o: fmu.getOutputDerivatives(v, o)),
+                ),
+                "fmi3SetTime": (t(ctypes.c_int, _C, ctypes.c_double), lambda c, t_: fmu.setTime(t_)),
+                "fmi3SetContinuousStates": (
+                    t(ctypes.c_int, _C, _REALS, ctypes.c_size_t), states(lambda x, n: fmu.setContinuousStates(x, n))
+                ),
+                "fmi3GetContinuousStateDerivatives": (
+                    t(ctypes.c_int, _C, _REALS, ctypes.c_size_t),
+                    states(lambda x, n: fmu.getContinuousStateDerivatives(x, n)),
+                ),
+            }
+        body = {name: _status(call) for name, (_, call) in specs.items()}
+        self.functions = {
+            name: proto(lambda *args, _body=body[name]: _body(self, *args)) for name, (proto, _) in specs.items()
+        }
+
+
 def as_instance(fake):
-    """The runner's instance over a double, of the version of the double's model description."""
+    """The runner's instance over a double, of the version of the double's
+    model description; with C functions (`CFunctions`) for the native master."""
     from heli_cosim.fmi import FmiVersion
     from heli_cosim.fmpy_instance import Fmi2Instance, Fmi3Instance
 
     if fake.side.fmi_version is FmiVersion.FMI2:
-        return Fmi2Instance(fake, fake.role)
-    return Fmi3Instance(Fmi3Facade(fake), fake.role)
+        return Fmi2Instance(with_c_functions(fake, 2), fake.role)
+    return Fmi3Instance(with_c_functions(Fmi3Facade(fake), 3), fake.role)
+
+
+def with_c_functions(fmu, version):
+    """`fmu` (a double of fmpy's FMU objects of FMI `version`) with `CFunctions`."""
+    fmu.c = CFunctions(fmu, version)
+    fmu._functions = fmu.c.functions
+    fmu.component = 1  # a handle the double ignores
+    return fmu

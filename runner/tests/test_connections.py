@@ -3,7 +3,7 @@ import pytest
 from heli_cosim.cli.cosim import main
 from heli_cosim.connections import build_connections, load_side, output_columns
 from heli_cosim.errors import MissingVariablesError
-from heli_cosim.instances import prepare
+from heli_cosim.setup import prepare
 
 from fakes import controller_variables, plant_variables, write_md
 

@@ -1,20 +1,22 @@
 import numpy as np
 import pytest
 
-from heli_cosim.cosim import CsLoop, TimeGrid, cosim_instances
+from heli_cosim.cosim import CsExperiment, CsLoop, Master, TimeGrid, cosim_instances
+from heli_cosim.coupling import RealIO
 from heli_cosim.errors import RunnerError
 from heli_cosim.fmpy_instance import Fmi2Instance
-from heli_cosim.instances import RealIO, prepare
+from heli_cosim.setup import prepare
 
 from fakes import FastIO, IntegratorPlant, PController, as_instance
 
 
-def _run(sides, stop=1.0, step=0.1, output_interval=0.2, params=("controller.k_p=0.5",)):
+def _run(sides, stop=1.0, step=0.1, output_interval=0.2, params=("controller.k_p=0.5",), master=Master.FMPY):
     c, p = sides
     setup = prepare(c, p, list(params))
     log: list[tuple] = []
     ctrl, plant = PController("controller", c, log), IntegratorPlant("plant", p, log)
-    names, data = cosim_instances(as_instance(ctrl), as_instance(plant), setup, 0.0, stop, step, output_interval)
+    experiment = CsExperiment(0.0, stop, step, output_interval, master=master)
+    names, data = cosim_instances(as_instance(ctrl), as_instance(plant), setup, experiment)
     return setup, ctrl, plant, log, names, data
 
 
@@ -36,9 +38,9 @@ def test_time_grid_rejects_bad_input():
         TimeGrid.make(0, 1, 0.3, 0.3)
 
 
-def test_closed_loop_matches_closed_form(sides):
+def test_closed_loop_matches_closed_form(sides, master):
     # p_{k+1} = p_k + h T_m,k ; T_m,k = -a (p_k - 1)  =>  p_k = 1 + 4 (1 - a h)^k
-    setup, ctrl, plant, log, names, data = _run(sides, stop=2.0, step=0.1, output_interval=0.2)
+    setup, ctrl, plant, log, names, data = _run(sides, stop=2.0, step=0.1, output_interval=0.2, master=master)
     t = data[:, 0]
     np.testing.assert_array_equal(t, [0.0 + k * 0.1 for k in range(0, 21, 2)])
     k = np.arange(0, 21, 2)
@@ -50,8 +52,8 @@ def test_closed_loop_matches_closed_form(sides):
     assert np.all(np.isfinite(data))
 
 
-def test_doStep_times_and_steps(sides):
-    *_, log, names, data = _run(sides, stop=1.0, step=0.1)
+def test_doStep_times_and_steps(sides, master):
+    *_, log, names, data = _run(sides, stop=1.0, step=0.1, master=master)
     for role in ("controller", "plant"):
         steps = [e[2:] for e in log if e[0] == role and e[1] == "doStep"]
         assert len(steps) == 10
@@ -60,8 +62,8 @@ def test_doStep_times_and_steps(sides):
         assert [s[0] + s[1] for s in steps] == [(k + 1) * 0.1 for k in range(10)]
 
 
-def test_call_order_per_step(sides):
-    setup, ctrl, plant, log, names, data = _run(sides, stop=0.3, step=0.1)
+def test_call_order_per_step(sides, master):
+    setup, ctrl, plant, log, names, data = _run(sides, stop=0.3, step=0.1, master=master)
     after_init = [i for i, e in enumerate(log) if e[1] == "exitInitializationMode"][-1] + 1
     seq = [(e[0], e[1]) for e in log[after_init:] if e[1] in ("getReal", "setReal", "doStep")]
     one = [
@@ -76,10 +78,10 @@ def test_call_order_per_step(sides):
     assert seq == one * 3 + final
 
 
-def test_vectorised_io_one_call_per_direction(sides):
+def test_vectorised_io_one_call_per_direction(sides, master):
     # recorded every second step: steps 0, 2 and the end read every output,
     # step 1 only the connected ones
-    setup, ctrl, plant, log, names, data = _run(sides, stop=0.3, step=0.1, output_interval=0.2)
+    setup, ctrl, plant, log, names, data = _run(sides, stop=0.3, step=0.1, output_interval=0.2, master=master)
     c, p = sides
     after_init = [i for i, e in enumerate(log) if e[1] == "exitInitializationMode"][-1] + 1
     gets = [e for e in log[after_init:] if e[0] == "plant" and e[1] == "getReal"]
@@ -94,16 +96,16 @@ def test_vectorised_io_one_call_per_direction(sides):
     assert [len(e[2]) for e in sets] == [18] * 4
 
 
-def test_reading_only_connected_outputs_between_records_changes_no_result(sides):
-    *_, names, every_step = _run(sides, stop=2.0, step=0.1, output_interval=0.1)
-    *_, names_2, every_2nd = _run(sides, stop=2.0, step=0.1, output_interval=0.2)
+def test_reading_only_connected_outputs_between_records_changes_no_result(sides, master):
+    *_, names, every_step = _run(sides, stop=2.0, step=0.1, output_interval=0.1, master=master)
+    *_, names_2, every_2nd = _run(sides, stop=2.0, step=0.1, output_interval=0.2, master=master)
     assert names == names_2
     np.testing.assert_array_equal(every_2nd, every_step[::2])
 
 
-def test_initialization_sequence(sides):
+def test_initialization_sequence(sides, master):
     params = ("controller.k_p=0.5", "plant.m=7", "reference=2")
-    setup, ctrl, plant, log, names, data = _run(sides, stop=0.2, step=0.1, params=params)
+    setup, ctrl, plant, log, names, data = _run(sides, stop=0.2, step=0.1, params=params, master=master)
     ev = [(e[0], e[1]) for e in log if e[1] in (
         "setupExperiment", "setReal", "setInteger", "enterInitializationMode", "exitInitializationMode", "doStep")]
     i_enter_c = ev.index(("controller", "enterInitializationMode"))
@@ -130,13 +132,13 @@ def test_real_io_fast_path():
     assert len(empty.get()) == 0 and f.calls == 2
 
 
-def test_the_loop_in_pieces_equals_the_loop_in_one(sides):
-    *_, names, whole = _run(sides, stop=2.0, step=0.1, output_interval=0.2)
+def test_the_loop_in_pieces_equals_the_loop_in_one(sides, master):
+    *_, names, whole = _run(sides, stop=2.0, step=0.1, output_interval=0.2, master=master)
     c, p = sides
     setup = prepare(c, p, ["controller.k_p=0.5"])
     log: list[tuple] = []
     ctrl, plant = as_instance(PController("controller", c, log)), as_instance(IntegratorPlant("plant", p, log))
-    loop = CsLoop(ctrl, plant, setup, 0.0, 2.0, 0.1, 0.2)
+    loop = CsLoop(ctrl, plant, setup, CsExperiment(0.0, 2.0, 0.1, 0.2, master=master))
     for steps in (3, 1, 7, 100):  # beyond the end it stops at the grid's end
         loop.run(steps)
     assert loop.done and loop.k == 20
@@ -150,14 +152,14 @@ class RefusesInitialization(IntegratorPlant):
         raise RuntimeError("fmi2ExitInitializationMode failed with status 3 (error).")
 
 
-def test_an_fmu_that_fails_initialization_is_a_runner_error_and_is_not_terminated(sides):
+def test_an_fmu_that_fails_initialization_is_a_runner_error_and_is_not_terminated(sides, master):
     c, p = sides
     setup = prepare(c, p)
     log: list[tuple] = []
     ctrl, plant = PController("controller", c, log), RefusesInitialization("plant", p, log)
     ctrl_instance, plant_instance = as_instance(ctrl), as_instance(plant)
     with pytest.raises(RunnerError, match="initialization failed at t = 0 s: fmi2ExitInitializationMode failed"):
-        cosim_instances(ctrl_instance, plant_instance, setup, 0.0, 1.0, 0.1)
+        cosim_instances(ctrl_instance, plant_instance, setup, CsExperiment(0.0, 1.0, 0.1, master=master))
     # what instance_pair does on the way out: the controller left initialization, the plant did not
     ctrl_instance.terminate()
     plant_instance.terminate()

@@ -8,12 +8,12 @@ import pytest
 
 from heli_cosim.cli.cosim import main
 from heli_cosim.connections import build_connections, load_side
-from heli_cosim.cosim import cosim_instances
+from heli_cosim.cosim import CsExperiment, Master, cosim_instances
 from heli_cosim.errors import ParameterError, RunnerError
 from heli_cosim.fmi import FmiVersion
 from heli_cosim.fmpy_instance import Fmi2Instance, Fmi3Instance
-from heli_cosim.instances import prepare
 from heli_cosim.modelexchange import me_instances
+from heli_cosim.setup import prepare
 
 from fakes import (
     Fmi3Facade,
@@ -24,6 +24,7 @@ from fakes import (
     as_instance,
     controller_variables,
     me_closed_form,
+    with_c_functions,
     write_md3,
 )
 
@@ -37,20 +38,20 @@ def _pick(pair, sides, sides3):
     return by_version[pair[0]][0], by_version[pair[1]][1]
 
 
-def _cs(c, p, params=("controller.k_p=0.5",)):
+def _cs(c, p, params=("controller.k_p=0.5",), master=Master.FMPY):
     setup = prepare(c, p, list(params))
     log: list[tuple] = []
     ctrl, plant = as_instance(PController("controller", c, log)), as_instance(IntegratorPlant("plant", p, log))
-    names, data = cosim_instances(ctrl, plant, setup, 0.0, 2.0, 0.1, 0.2)
+    names, data = cosim_instances(ctrl, plant, setup, CsExperiment(0.0, 2.0, 0.1, 0.2, master=master))
     return ctrl, plant, names, data
 
 
-def _me(c, p):
+def _me(c, p, master=Master.FMPY):
     setup = prepare(c, p, ["controller.k_p=0.5"])
     log: list[tuple] = []
     ctrl, plant = as_instance(MEController("controller", c, log)), as_instance(MEPlant("plant", p, log))
     stats: dict[str, Any] = {}
-    names, data = me_instances(ctrl, plant, setup, 0.0, 40.0, 0.5, 1e-10, 1e-12, stats=stats)
+    names, data = me_instances(ctrl, plant, setup, 0.0, 40.0, 0.5, 1e-10, 1e-12, stats=stats, master=master)
     return ctrl, plant, names, data, stats
 
 
@@ -75,9 +76,10 @@ def test_reals_of_both_versions_connect(sides, sides3):
 
 
 @pytest.mark.parametrize("pair", PAIRS, ids=IDS)
-def test_cosim_of_every_pair_is_the_fmi2_loop(sides, sides3, pair):
+def test_cosim_of_every_pair_is_the_fmi2_loop(sides, sides3, pair, master):
     *_, names2, fmi2 = _cs(*sides)
-    ctrl, plant, names, data = _cs(*_pick(pair, sides, sides3))
+    c, p = _pick(pair, sides, sides3)
+    ctrl, plant, names, data = _cs(c, p, master=master)
     assert names == names2
     np.testing.assert_array_equal(data, fmi2)
     k = np.arange(0, 21, 2)
@@ -102,9 +104,10 @@ def test_fmi3_parameters_are_set_by_fmi3_type_before_initialization(sides3):
 
 
 @pytest.mark.parametrize("pair", PAIRS, ids=IDS)
-def test_model_exchange_of_every_pair_is_the_fmi2_loop(me_sides, me_sides3, pair):
+def test_model_exchange_of_every_pair_is_the_fmi2_loop(me_sides, me_sides3, pair, master):
     *_, names2, fmi2, stats2 = _me(*me_sides)
-    ctrl, plant, names, data, stats = _me(*_pick(pair, me_sides, me_sides3))
+    c, p = _pick(pair, me_sides, me_sides3)
+    ctrl, plant, names, data, stats = _me(c, p, master=master)
     assert names == names2 and stats["events"] == stats2["events"] == [10.0, 30.0]
     np.testing.assert_array_equal(data, fmi2)
     x_ref, _ = me_closed_form(data[:, 0])
@@ -124,7 +127,7 @@ def test_model_exchange_of_every_pair_is_the_fmi2_loop(me_sides, me_sides3, pair
     [((False, True, False), "asked to terminate"), ((False, False, True), "returned early")],
     ids=["terminateSimulation", "earlyReturn"],
 )
-def test_fmi3_do_step_results_that_the_loop_cannot_follow_are_errors(sides3, flags, message):
+def test_fmi3_do_step_results_that_the_loop_cannot_follow_are_errors(sides3, flags, message, master):
     c, p = sides3
     setup = prepare(c, p)
     log: list[tuple] = []
@@ -132,10 +135,11 @@ def test_fmi3_do_step_results_that_the_loop_cannot_follow_are_errors(sides3, fla
     plant_double.step_flags = flags
     ctrl = as_instance(PController("controller", c, log))
     with pytest.raises(RunnerError, match=f"plant FMU {message}"):
-        cosim_instances(ctrl, Fmi3Instance(plant_double, "plant"), setup, 0.0, 1.0, 0.1)
+        cosim_instances(ctrl, Fmi3Instance(with_c_functions(plant_double, 3), "plant"), setup,
+                        CsExperiment(0.0, 1.0, 0.1, master=master))
 
 
-def test_event_handling_needed_alone_changes_nothing(sides3):
+def test_event_handling_needed_alone_changes_nothing(sides3, master):
     """eventHandlingNeeded is meaningless with eventModeUsed = false: the loop goes on."""
     c, p = sides3
     setup = prepare(c, p, ["controller.k_p=0.5"])
@@ -144,7 +148,8 @@ def test_event_handling_needed_alone_changes_nothing(sides3):
     plant_double.step_flags = (True, False, False)
     ctrl = as_instance(PController("controller", c, log))
     *_, reference = _cs(*sides3)
-    _, data = cosim_instances(ctrl, Fmi3Instance(plant_double, "plant"), setup, 0.0, 2.0, 0.1, 0.2)
+    plant = Fmi3Instance(with_c_functions(plant_double, 3), "plant")
+    _, data = cosim_instances(ctrl, plant, setup, CsExperiment(0.0, 2.0, 0.1, 0.2, master=master))
     np.testing.assert_array_equal(data, reference)
 
 
@@ -157,16 +162,17 @@ def test_an_instance_never_initialized_is_not_terminated(sides, sides3):
 
 
 @pytest.mark.parametrize("pair", PAIRS, ids=IDS)
-def test_a_reset_pair_flies_the_next_run_as_a_fresh_pair(sides, sides3, pair):
+def test_a_reset_pair_flies_the_next_run_as_a_fresh_pair(sides, sides3, pair, master):
     """heli-campaign's reuse of a pair between runs: terminate and reset each
     instance, then the next run's own parameters and initialisation."""
     c, p = _pick(pair, sides, sides3)
     log: list[tuple] = []
     ctrl, plant = as_instance(PController("controller", c, log)), as_instance(IntegratorPlant("plant", p, log))
-    _, first = cosim_instances(ctrl, plant, prepare(c, p, ["controller.k_p=0.9"]), 0.0, 2.0, 0.1, 0.2)
+    e = CsExperiment(0.0, 2.0, 0.1, 0.2, master=master)
+    _, first = cosim_instances(ctrl, plant, prepare(c, p, ["controller.k_p=0.9"]), e)
     for instance in (ctrl, plant):
         instance.reset()
-    _, again = cosim_instances(ctrl, plant, prepare(c, p, ["controller.k_p=0.5"]), 0.0, 2.0, 0.1, 0.2)
+    _, again = cosim_instances(ctrl, plant, prepare(c, p, ["controller.k_p=0.5"]), e)
     *_, fresh = _cs(c, p)
     np.testing.assert_array_equal(again, fresh)
     assert not np.array_equal(first, again)  # the first run's k_p did not stay

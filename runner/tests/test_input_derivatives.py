@@ -11,10 +11,11 @@ import pytest
 
 from heli_cosim.cli.cosim import main
 from heli_cosim.connections import Side, load_side
-from heli_cosim.cosim import cosim_instances, input_derivative_order, intermediate_inputs
+from heli_cosim.cosim import CsExperiment, Master, cosim_instances, input_derivative_order, intermediate_inputs
+from heli_cosim.coupling import CouplingPlan
 from heli_cosim.errors import RunnerError
-from heli_cosim.instances import prepare
 from heli_cosim.intermediate import IntermediateInputs
+from heli_cosim.setup import prepare
 
 from fakes import (
     DerivativePlant,
@@ -84,8 +85,9 @@ def test_an_fmi3_controller_takes_them_only_with_intermediate_update(tmp_path):
     )
     assert setup.controller.provides_intermediate_update
     assert input_derivative_order(setup) == 1
-    assert intermediate_inputs(setup, 1) is not None
-    assert intermediate_inputs(setup, 0) is None
+    for master in Master:
+        assert intermediate_inputs(setup, 1, master) is not None
+        assert intermediate_inputs(setup, 0, master) is None
 
 
 class _Bound:
@@ -113,10 +115,19 @@ def _so3(w):
     return Rotation.from_rotvec(w).as_matrix()
 
 
+def _intermediate(setup, order=1):
+    transfer = CouplingPlan.of(setup, order).intermediate
+    assert transfer is not None
+    return transfer
+
+
 @pytest.mark.parametrize("order", [1, 2])
-def test_the_intermediate_inputs_are_the_extrapolation_of_the_plants_outputs(tmp_path, order):
+def test_the_intermediate_inputs_are_the_extrapolation_of_the_plants_outputs(tmp_path, order, native):
+    """The fmpy master's extrapolation against the closed forms; the native
+    master's (heli_cosim_native.extrapolate) equal to it bit for bit."""
     setup = prepare(*sides_with(tmp_path, PLANT_ORDER_1, controller_version="3.0", plant_version="3.0"))
-    inputs = IntermediateInputs(setup.connections)
+    transfer = _intermediate(setup, order)
+    inputs = IntermediateInputs(transfer)
     names = [b.name for _, b in setup.connections.to_controller]
     n = len(names)
     assert inputs.required == [b.valueReference for _, b in setup.connections.to_controller]
@@ -144,12 +155,14 @@ def test_the_intermediate_inputs_are_the_extrapolation_of_the_plants_outputs(tmp
         np.testing.assert_allclose(u[others], expected[others], rtol=0, atol=1e-14)
         w = omega * s + (omega_dot * s * s / 2 if order > 1 else 0)
         np.testing.assert_allclose(u[attitude].reshape(3, 3), r0 @ _so3(w), rtol=0, atol=1e-14)
+        ours = native.extrapolate(order, list(transfer.attitude), 2.0, list(base), list(rates.ravel()), 2.0 + s)
+        assert np.array_equal(np.array(ours).view(np.uint64), u.view(np.uint64))
     inputs.check()  # nothing went wrong
 
 
 def test_an_error_inside_the_callback_reaches_the_master_after_the_step(tmp_path):
     setup = prepare(*sides_with(tmp_path, PLANT_ORDER_1, controller_version="3.0", plant_version="3.0"))
-    inputs = IntermediateInputs(setup.connections)
+    inputs = IntermediateInputs(_intermediate(setup))
     fmus = _Bound(np.zeros((1, len(inputs.required))))
 
     def refused():
@@ -166,20 +179,19 @@ def test_an_error_inside_the_callback_reaches_the_master_after_the_step(tmp_path
         inputs.bind(0, np.zeros(len(inputs.required)), fmus, fmus)  # type: ignore[arg-type]
 
 
-def _fly(setup, order, stop=0.3, step=0.1):
+def _fly(setup, order, stop=0.3, step=0.1, master=Master.FMPY):
     log: list[tuple] = []
     ctrl = InterpolatingController("controller", setup.controller, log)
     plant = DerivativePlant("plant", setup.plant, log)
-    names, data = cosim_instances(
-        as_instance(ctrl), as_instance(plant), setup, 0.0, stop, step, step, input_derivatives=order
-    )
+    experiment = CsExperiment(0.0, stop, step, step, order, master)
+    names, data = cosim_instances(as_instance(ctrl), as_instance(plant), setup, experiment)
     return log, ctrl, plant, names, data
 
 
 @pytest.mark.parametrize("order", [1, 2])
-def test_each_step_hands_the_plants_output_derivatives_to_the_controller_before_it_steps(tmp_path, order):
+def test_each_step_hands_the_plants_output_derivatives_to_the_controller_before_it_steps(tmp_path, order, master):
     setup = prepare(*sides_with(tmp_path, 'maxOutputDerivativeOrder="2"', INTERPOLATES), params=["controller.k_p=0.5"])
-    log, ctrl, plant, names, data = _fly(setup, order)
+    log, ctrl, plant, names, data = _fly(setup, order, master=master)
     measured = [a.name for a, _ in setup.connections.to_controller]
     got = [e for e in log if e[1] in ("getRealOutputDerivatives", "setRealInputDerivatives", "doStep")]
     assert len(got) == 3 * 4  # per step: get, set, the controller's and the plant's doStep
@@ -202,23 +214,23 @@ def test_each_step_hands_the_plants_output_derivatives_to_the_controller_before_
         assert all(v == 0.0 for v in set_[4][len(measured) :])  # order 2: T_m held
 
 
-def test_order_0_calls_exactly_what_the_loop_without_derivatives_calls(tmp_path):
+def test_order_0_calls_exactly_what_the_loop_without_derivatives_calls(tmp_path, master):
     """The loop without input derivatives: the same calls, the same results bit
     for bit, whether the FMUs declare derivatives or not."""
     plain = prepare(*sides_with(tmp_path), params=["controller.k_p=0.5"])
     able = prepare(*sides_with(tmp_path, PLANT_ORDER_1, INTERPOLATES), params=["controller.k_p=0.5"])
-    log_plain, *_, data_plain = _fly(plain, None)  # the default: 0, nothing declared
-    log_off, *_, data_off = _fly(able, 0)
+    log_plain, *_, data_plain = _fly(plain, None, master=master)  # the default: 0, nothing declared
+    log_off, *_, data_off = _fly(able, 0, master=master)
     assert log_off == log_plain
     assert not [e for e in log_off if "Derivatives" in e[1]]
     np.testing.assert_array_equal(data_off, data_plain)
-    log_on, *_, data_on = _fly(able, None)  # the default: 1
+    log_on, *_, data_on = _fly(able, None, master=master)  # the default: 1
     assert [e for e in log_on if "Derivatives" not in e[1]] == log_plain  # only the derivative calls added
 
 
-def test_an_fmi3_plant_gives_its_output_derivatives_through_fmi3_get_output_derivatives(tmp_path):
+def test_an_fmi3_plant_gives_its_output_derivatives_through_fmi3_get_output_derivatives(tmp_path, master):
     setup = prepare(*sides_with(tmp_path, PLANT_ORDER_1, INTERPOLATES, plant_version="3.0"))
-    log, *_ = _fly(setup, None)
+    log, *_ = _fly(setup, None, master=master)
     assert [e[1] for e in log if "Derivatives" in e[1]] == ["getRealOutputDerivatives", "setRealInputDerivatives"] * 3
 
 
@@ -237,7 +249,7 @@ def test_cli_records_the_order_and_names_the_option_when_it_cannot_be_had(tmp_pa
     assert e.value.code == 2 and "--input-derivatives: invalid choice: 3" in capsys.readouterr().err
 
 
-def test_cli_summary_records_the_order(tmp_path, monkeypatch):
+def test_cli_summary_records_the_order(tmp_path, monkeypatch, native):
     """heli-cosim over the doubles (fmpy's instantiation replaced): summary.json and .md say the order."""
     import heli_cosim.fmu_log as fmu_log
     import heli_cosim.instances as instances

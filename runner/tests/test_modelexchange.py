@@ -3,21 +3,22 @@ from typing import Any
 import numpy as np
 import pytest
 
+from heli_cosim.cosim import Master
 from heli_cosim.errors import ParameterError, RunnerError
-from heli_cosim.instances import prepare
 from heli_cosim.modelexchange import me_instances, output_grid
+from heli_cosim.setup import prepare
 
 from fakes import FakeME, MEController, MEPlant, as_instance, me_closed_form
 
 
-def _run(me_sides, stop=40.0, output_interval=0.5, method="RK45", rtol=1e-10, atol=1e-12, **kw):
+def _run(me_sides, stop=40.0, output_interval=0.5, method="RK45", rtol=1e-10, atol=1e-12, master=Master.FMPY, **kw):
     c, p = me_sides
     setup = prepare(c, p, ["controller.k_p=0.5"])
     log: list[tuple] = []
     ctrl, plant = MEController("controller", c, log), MEPlant("plant", p, log)
     stats: dict[str, Any] = {}
     names, data = me_instances(as_instance(ctrl), as_instance(plant), setup, 0.0, stop, output_interval, rtol, atol,
-                               method, stats=stats, **kw)
+                               method, stats=stats, master=master, **kw)
     return ctrl, plant, log, names, data, stats
 
 
@@ -29,8 +30,8 @@ def test_output_grid():
 
 
 @pytest.mark.parametrize("method", ["RK45", "DOP853", "LSODA"])
-def test_closed_form_through_both_events(me_sides, method):
-    ctrl, plant, log, names, data, stats = _run(me_sides, method=method)
+def test_closed_form_through_both_events(me_sides, method, master):
+    ctrl, plant, log, names, data, stats = _run(me_sides, method=method, master=master)
     t = data[:, 0]
     np.testing.assert_allclose(t, np.arange(81) * 0.5, atol=1e-12)
     x_ref, z_ref = me_closed_form(t)
@@ -141,3 +142,12 @@ def test_directional_derivatives_reach_the_fmu_in_either_version(me_sides, me_si
     plant.g = 0.5
     assert instance.get_directional_derivative(unknowns, knowns[:1], [3.0]) == [1.5, 0.0]
     assert log[0][1:] == ("getDirectionalDerivative", tuple(unknowns), tuple(knowns), (2.0, 5.0))
+
+
+def test_both_masters_make_the_same_calls_and_results(me_sides, native):
+    """The native right-hand side: the calls of the fmpy master's, in order, and its doubles."""
+    *_, log_fmpy, names, fmpy, stats_fmpy = _run(me_sides, master=Master.FMPY)
+    *_, log_native, names_native, native, stats_native = _run(me_sides, master=Master.NATIVE)
+    assert log_native == log_fmpy and names_native == names
+    np.testing.assert_array_equal(native, fmpy)
+    assert stats_native == stats_fmpy

@@ -25,9 +25,9 @@ from heli_cosim.campaign.store import schema
 from heli_cosim.campaign.validate import load
 from heli_cosim.compare import verdicts, write_comparison
 from heli_cosim.connections import load_side
-from heli_cosim.instances import prepare
 from heli_cosim.report.page import envelope
 from heli_cosim.report.run import FlownRun, report_run
+from heli_cosim.setup import prepare
 from heli_cosim.summary import kappa_f, summarize
 
 from browser import PLOTS, Page, chromium_path, pixel_spread

@@ -334,7 +334,8 @@ def test_each_instance_keeps_its_own_fmu_messages(fmi2_fmus, fmi3_fmus, version,
     from fmpy.fmi1 import FMICallException
 
     from heli_cosim.fmi import Interface
-    from heli_cosim.instances import Instance, prepare
+    from heli_cosim.instances import Instance
+    from heli_cosim.setup import prepare
 
     fmus = fmi2_fmus if version == "2.0" else fmi3_fmus
     setup = prepare(fmus["HeliController"], fmus["HeliPlantHiFi"])

@@ -161,10 +161,10 @@ def _pair(controller, plant, setup, name):
 
 
 def _coupling(c, p, setup):
-    from heli_cosim.instances import Coupling
+    from heli_cosim.coupling import Coupling, CouplingPlan
 
     instances = Fmi2Instance(c, "controller"), Fmi2Instance(p, "plant")
-    return Coupling(*instances, setup.controller, setup.plant, setup.connections)
+    return Coupling(CouplingPlan.of(setup), instances)
 
 
 def _bits(a):

@@ -165,10 +165,12 @@ def _jacobi_emulation(controller_fmu, plant_fmu):
         for k in range(int(round(STOP / H))):
             c.do_step(k * H, H)
             p.do_step(k * H, H)
-            yp = cp.plant_out.get().copy()
-            yc = cp.ctrl_out.get().copy()
-            cp.ctrl_in.set(yp[cp.idx_to_ctrl])
-            cp.plant_in.set(yc[cp.idx_to_plant])
+            # read both, then set both (each link: its source's outputs, then the target's inputs)
+            to_ctrl, to_plant = cp.links
+            yp = to_ctrl.outputs.get().copy()
+            yc = to_plant.outputs.get().copy()
+            to_ctrl.inputs.set(yp[to_ctrl.index])
+            to_plant.inputs.set(yc[to_plant.index])
             if (k + 1) % EVERY == 0:
                 rows.append(np.concatenate([[0.0], yc, yp])[cols])
         return np.array(rows)

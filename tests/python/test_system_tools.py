@@ -30,8 +30,11 @@ import pytest
 from fmpy import simulate_fmu
 
 from heli_cosim.agreement import agreement
+from heli_cosim.coupling import Coupling, CouplingPlan
 from heli_cosim.fmi import Interface
-from heli_cosim.instances import Coupling, Instance, Recorder, prepare
+from heli_cosim.instances import Instance
+from heli_cosim.recorder import Recorder
+from heli_cosim.setup import prepare
 
 CONTAINER_POSITION = ("heliplant.p_x", "heliplant.p_y", "heliplant.p_z")
 
@@ -88,7 +91,7 @@ def fly_controller_first(setup, stop: float, step: float, every: int) -> tuple[l
         p.enter_initialization_mode()
         p.exit_initialization_mode()
 
-        coupling = Coupling(c, p, setup.controller, setup.plant, setup.connections)
+        coupling = Coupling(CouplingPlan.of(setup), (c, p))
         n = int(round(stop / step))
         rec = Recorder(setup.names, n // every + 1)
         for k in range(n + 1):

@@ -3,9 +3,9 @@
 from .connections import build_connections
 from .cosim import run_cosim
 from .errors import MissingVariablesError, ParameterError, RunnerError
-from .instances import prepare
 from .modelexchange import run_model_exchange
 from .parameters import parse_set
+from .setup import prepare
 
 __all__ = [
     "run_cosim",

@@ -1,6 +1,6 @@
 """Co-Simulation closed loop with a fixed communication step.
 
-Per communication point t_k = start + k*step:
+Per communication point t_k = start + k*step (the `CouplingPlan`):
 plant outputs(t_k) -> controller inputs -> controller outputs(t_k) -> plant inputs,
 with input derivatives (order k >= 1) the plant's output derivatives of orders
 1..k at t_k, read after its inputs are set (v-dot depends on them) -> the
@@ -8,6 +8,11 @@ controller's input derivatives (FMI 2.0: in force for its next step only) or,
 FMI 3.0, the controller's inputs set extrapolated from them whenever it calls
 back inside its step (Intermediate Update Mode, `intermediate`), then
 doStep(controller), doStep(plant) from t_k to t_{k+1}.
+
+Two masters step it, on the same instances and the same plan: the native
+one (heli_cosim_native, `native.NativeSteps`; the default) and the runner's
+Python over fmpy's calls (`FmpySteps`, the reference: both give the same
+results bit for bit).
 """
 
 from __future__ import annotations
@@ -15,17 +20,24 @@ from __future__ import annotations
 import warnings
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
-from typing import Any
+from enum import Enum
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .connections import Side
+from .coupling import Coupling, CouplingPlan, input_derivative_call
 from .errors import RunnerError
 from .fmi import FmiVersion, FmuInstance, Interface
-from .instances import Coupling, Recorder, Setup, default_experiment, derivative_transfer, instance_pair, prepare
-from .intermediate import IntermediateInputs
+from .instances import instance_pair
+from .intermediate import IntermediateCallback, IntermediateInputs
 from .parameters import apply_assignments
 from .progress import Progress
+from .recorder import Recorder
+from .setup import Setup, default_experiment, prepare
+
+if TYPE_CHECKING:
+    from .native import NativeSteps
 
 
 @dataclass
@@ -109,24 +121,60 @@ def input_derivative_order(setup: Setup, requested: int | None = None, option: s
     return requested
 
 
-def intermediate_inputs(setup: Setup, order: int) -> IntermediateInputs | None:
+class Master(Enum):
+    """Who executes the coupling: heli_cosim_native (no Python per step), or
+    the runner's own Python over fmpy's calls (the reference)."""
+
+    NATIVE = "native"
+    FMPY = "fmpy"
+
+
+@dataclass(frozen=True)
+class CsExperiment:
+    """How a Co-Simulation run is flown: its times, the recording interval
+    (None: every step), the order of the inputs' extrapolation handed over
+    (None: the highest both FMUs declare, as `input_derivative_order`) and
+    the master."""
+
+    start: float
+    stop: float
+    step: float
+    output_interval: float | None = None
+    input_derivatives: int | None = None
+    master: Master = Master.NATIVE
+
+
+def intermediate_inputs(setup: Setup, order: int, master: Master = Master.NATIVE) -> IntermediateCallback | None:
     """What an FMI 3.0 controller must be instantiated with to get its inputs
-    extrapolated to `order` inside its steps; None for FMI 2.0 (input
-    derivatives) and order 0."""
-    if order < 1 or setup.controller.fmi_version is not FmiVersion.FMI3:
+    extrapolated to `order` inside its steps by `master`; None for FMI 2.0
+    (input derivatives) and order 0."""
+    transfer = CouplingPlan.of(setup, order).intermediate
+    if transfer is None:
         return None
-    return IntermediateInputs(setup.connections)
+    if master is Master.NATIVE:
+        from .native import NativeIntermediate
+
+        return NativeIntermediate(transfer)
+    return IntermediateInputs(transfer)
 
 
 def initialize(
-    ctrl: FmuInstance, plant: FmuInstance, setup: Setup, start: float, stop: float, tolerance: float | None = None
+    ctrl: FmuInstance,
+    plant: FmuInstance,
+    setup: Setup,
+    start: float,
+    stop: float,
+    tolerance: float | None = None,
+    plan: CouplingPlan | None = None,
 ) -> Coupling:
-    """The experiment, parameters, initialization mode with one exchange, exit initialization."""
+    """The experiment, parameters, initialization mode with one exchange, exit
+    initialization; the coupling of `plan` (by default `setup`'s without
+    derivatives)."""
     for instance in (ctrl, plant):
         instance.setup_experiment(tolerance, start, stop)
     apply_assignments(ctrl, [a for a in setup.assignments if a.role == "controller"])
     apply_assignments(plant, [a for a in setup.assignments if a.role == "plant"])
-    coupling = Coupling(ctrl, plant, setup.controller, setup.plant, setup.connections)
+    coupling = Coupling(plan or CouplingPlan.of(setup), (ctrl, plant))
     try:
         ctrl.enter_initialization_mode()
         plant.enter_initialization_mode()
@@ -142,62 +190,53 @@ def initialize(
     return coupling
 
 
-class CsLoop:
-    """heli-cosim's Co-Simulation loop on two instantiated slaves, in pieces:
-    `run` advances it by a number of steps, `finish` records the last point.
-    (One piece of all the steps is `cosim_instances`; the benchmark
-    interleaves two loops in short pieces.) `input_derivatives`: the order
-    handed over each step (None: the highest both FMUs declare, as
-    `input_derivative_order`)."""
+def _at_any_time(call: Callable[[], object]) -> Callable[[float], None]:
+    def hand_over(_t: float) -> None:
+        call()
+
+    return hand_over
+
+
+class FmpySteps:
+    """The fmpy master's steps: the plan executed in Python over fmpy's calls."""
 
     def __init__(
         self,
-        ctrl: FmuInstance,
-        plant: FmuInstance,
-        setup: Setup,
-        start: float,
-        stop: float,
-        step: float,
-        output_interval: float | None = None,
-        progress: Progress | None = None,
-        input_derivatives: int | None = None,
-        intermediate: IntermediateInputs | None = None,
+        instances: tuple[FmuInstance, FmuInstance],
+        coupling: Coupling,
+        grid: TimeGrid,
+        rec: Recorder,
+        intermediate: IntermediateCallback | None,
     ):
-        self.grid = TimeGrid.make(start, stop, step, output_interval)
-        self.input_derivatives = order = input_derivative_order(setup, input_derivatives)
-        self.coupling = initialize(ctrl, plant, setup, start, self.grid.stop)
-        self.intermediate = intermediate
-        self.hand_over: Callable[[float], None] | None = None
-        if order and setup.controller.fmi_version is FmiVersion.FMI3:
-            if intermediate is None:
-                raise RunnerError(
-                    f"input extrapolation of order {order}: the FMI 3.0 controller must be instantiated with "
-                    "an intermediate-update callback (cosim.intermediate_inputs)"
+        self.instances, self.coupling, self.grid, self.rec = instances, coupling, grid, rec
+        self.hand_over: list[Callable[[float], None]] = []
+        self.intermediate: IntermediateInputs | None = None
+        for transfer in coupling.plan.transfers:
+            if transfer.intermediate:
+                if not isinstance(intermediate, IntermediateInputs):
+                    raise RunnerError(
+                        f"input extrapolation of order {transfer.order}: for the fmpy master the FMI 3.0 "
+                        f"{instances[transfer.target].role} must be instantiated with the Python "
+                        "intermediate-update callback (cosim.intermediate_inputs)"
+                    )
+                intermediate.bind(
+                    transfer.order, coupling.inputs(transfer.target), instances[transfer.target],
+                    instances[transfer.source],
                 )
-            intermediate.bind(order, self.coupling.ctrl_in.buf, ctrl, plant)
-            self.hand_over = intermediate.start_step
-        else:
-            transfer = derivative_transfer(ctrl, plant, setup.connections, order)
-            if transfer is not None:
-                self.hand_over = lambda _t: transfer()
-        self.rec = Recorder(setup.names, self.grid.n_records)
-        self.ctrl, self.plant, self.progress = ctrl, plant, progress
-        self.k = 0  # the next step
-        self.t = self.grid.start
+                self.intermediate = intermediate
+                self.hand_over.append(intermediate.start_step)
+            else:
+                self.hand_over.append(_at_any_time(input_derivative_call(transfer, instances)))
+        self.k = 0
+        self.t = grid.start
 
-    @property
-    def done(self) -> bool:
-        return self.k >= self.grid.n_steps
-
-    def run(self, steps: int) -> None:
-        """Up to `steps` steps: exchange (every output on recorded steps), record, doStep both."""
-        ctrl, plant, rec, progress = self.ctrl, self.plant, self.rec, self.progress
-        exchange, propagate, hand_over = self.coupling.exchange, self.coupling.propagate, self.hand_over
-        intermediate = self.intermediate
-        every = self.grid.every
-        t0, h, n = self.grid.start, self.grid.step, self.grid.n_steps
-        tick = max(1, n // 200)
-        k, k_end, t = self.k, min(n, self.k + steps), self.t
+    def run(self, k_end: int) -> None:
+        """Steps up to `k_end`: exchange (every output on recorded steps), record, hand over, doStep both."""
+        ctrl, plant = self.instances
+        rec, exchange, propagate = self.rec, self.coupling.exchange, self.coupling.propagate
+        hand_over, intermediate = self.hand_over, self.intermediate
+        every, t0, h = self.grid.every, self.grid.start, self.grid.step
+        k, t = self.k, self.t
         try:
             for k in range(self.k, k_end):
                 t = t0 + k * h
@@ -206,26 +245,102 @@ class CsLoop:
                     rec.record(t, yc, yp)
                 else:
                     propagate()
-                if hand_over is not None:
-                    hand_over(t)
+                for call in hand_over:
+                    call(t)
                 dt = (t0 + (k + 1) * h) - t
                 ctrl.do_step(t, dt)
                 if intermediate is not None:
                     intermediate.check()
                 plant.do_step(t, dt)
-                if progress is not None and k % tick == 0:
-                    progress.update(t)
             k = k_end
         finally:
             # on an error: the step that failed, for the message
             self.k, self.t = k, t
 
-    def finish(self) -> tuple[list[str], np.ndarray]:
-        """The outputs at the stop time; the recorded table."""
+    def finish(self) -> None:
         self.t = self.grid.stop
         yc, yp = self.coupling.exchange()
         if self.grid.n_steps % self.grid.every == 0:
             self.rec.record(self.t, yc, yp)
+
+
+class CsLoop:
+    """heli-cosim's Co-Simulation loop on two instantiated slaves, in pieces:
+    `run` advances it by a number of steps, `finish` records the last point.
+    (One piece of all the steps is `cosim_instances`; the benchmark
+    interleaves two loops in short pieces.) The steps are the master's
+    (`experiment.master`): `NativeSteps` or `FmpySteps`, on the same plan;
+    `intermediate` is what an FMI 3.0 controller was instantiated with
+    (`intermediate_inputs` for the same master)."""
+
+    def __init__(
+        self,
+        ctrl: FmuInstance,
+        plant: FmuInstance,
+        setup: Setup,
+        experiment: CsExperiment,
+        progress: Progress | None = None,
+        intermediate: IntermediateCallback | None = None,
+    ):
+        e = experiment
+        self.grid = TimeGrid.make(e.start, e.stop, e.step, e.output_interval)
+        self.input_derivatives = order = input_derivative_order(setup, e.input_derivatives)
+        plan = CouplingPlan.of(setup, order)
+        if plan.intermediate is not None and intermediate is None:
+            raise RunnerError(
+                f"input extrapolation of order {order}: the FMI 3.0 controller must be instantiated with "
+                "an intermediate-update callback (cosim.intermediate_inputs)"
+            )
+        if e.master is Master.NATIVE:
+            from .native import NativeIntermediate, NativeSteps, module
+
+            module()  # before initialising: a missing extension says so first
+            if plan.intermediate is not None and not isinstance(intermediate, NativeIntermediate):
+                raise RunnerError(
+                    f"input extrapolation of order {order}: for the native master the FMI 3.0 controller must be "
+                    "instantiated with the native intermediate-update callback (cosim.intermediate_inputs)"
+                )
+        coupling = initialize(ctrl, plant, setup, e.start, self.grid.stop, plan=plan)
+        self.rec = Recorder(setup.names, self.grid.n_records)
+        self.steps: FmpySteps | NativeSteps
+        if e.master is Master.NATIVE:
+            g = self.grid
+            self.steps = NativeSteps((ctrl, plant), plan, (g.start, g.step, g.n_steps, g.every), self.rec)
+        else:
+            self.steps = FmpySteps((ctrl, plant), coupling, self.grid, self.rec, intermediate)
+        self.progress = progress
+
+    @property
+    def k(self) -> int:
+        """The next step (the failing one after an error)."""
+        return self.steps.k
+
+    @property
+    def t(self) -> float:
+        """The time of the step in progress (the stop time in `finish`)."""
+        return self.steps.t
+
+    @property
+    def done(self) -> bool:
+        return self.k >= self.grid.n_steps
+
+    def run(self, steps: int) -> None:
+        """Up to `steps` steps; the progress told the time of every n/200-th."""
+        n = self.grid.n_steps
+        k_end = min(n, self.k + steps)
+        if self.progress is None:
+            self.steps.run(k_end)
+            return
+        tick = max(1, n // 200)
+        while self.k < k_end:
+            k = self.k
+            self.steps.run(min(k_end, (k // tick + 1) * tick))
+            if k % tick == 0:
+                self.progress.update(self.grid.t(k))
+
+    def finish(self) -> tuple[list[str], np.ndarray]:
+        """The outputs at the stop time; the recorded table."""
+        self.steps.finish()
         return self.rec.result()
 
 
@@ -233,24 +348,18 @@ def cosim_instances(
     ctrl: FmuInstance,
     plant: FmuInstance,
     setup: Setup,
-    start: float,
-    stop: float,
-    step: float,
-    output_interval: float | None = None,
+    experiment: CsExperiment,
     progress: Progress | None = None,
-    input_derivatives: int | None = None,
-    intermediate: IntermediateInputs | None = None,
+    intermediate: IntermediateCallback | None = None,
 ) -> tuple[list[str], np.ndarray]:
     """Run the CS loop on two instantiated slaves (of either FMI version);
-    `input_derivatives` and `intermediate` as `CsLoop` takes them."""
+    `experiment` and `intermediate` as `CsLoop` takes them."""
     try:
-        loop = CsLoop(
-            ctrl, plant, setup, start, stop, step, output_interval, progress, input_derivatives, intermediate
-        )
+        loop = CsLoop(ctrl, plant, setup, experiment, progress, intermediate)
     except RunnerError:
         raise
     except Exception as e:
-        raise RunnerError(f"co-simulation failed in initialisation at t = {start:.6g} s: {e}") from e
+        raise RunnerError(f"co-simulation failed in initialisation at t = {experiment.start:.6g} s: {e}") from e
     try:
         loop.run(loop.grid.n_steps)
         result = loop.finish()
@@ -275,6 +384,7 @@ def run_cosim(
     setup: Setup | None = None,
     logging_on: bool = False,
     input_derivatives: int | None = None,
+    master: Master = Master.NATIVE,
 ) -> tuple[list[str], np.ndarray]:
     """Closed loop in Co-Simulation.
 
@@ -282,19 +392,18 @@ def run_cosim(
     ``NAME=VALUE`` strings (``plant.``/``controller.`` prefixes) or a dict.
     stop_time/start_time/step default to the controller's DefaultExperiment
     (else 60 s / 0 / 1 ms); input_derivatives to the highest order both FMUs
-    declare (0: the zero-order hold alone). Returns (column names, data array
-    [n_rows, n_cols]).
+    declare (0: the zero-order hold alone); master: who steps the loop.
+    Returns (column names, data array [n_rows, n_cols]).
     """
     if setup is None:
         setup = prepare(controller, plant, params)
     start, stop, step = experiment_times(setup, start_time, stop_time, step)
     order = input_derivative_order(setup, input_derivatives)
-    intermediate = intermediate_inputs(setup, order)
+    experiment = CsExperiment(start, stop, step, output_interval, order, master)
+    intermediate = intermediate_inputs(setup, order, master)
     with instance_pair(setup, Interface.CO_SIMULATION, logging_on, intermediate) as (ctrl, plant_fmu):
         with Progress(start, stop, enabled=progress) as bar:
-            return cosim_instances(
-                ctrl, plant_fmu, setup, start, stop, step, output_interval, bar, order, intermediate
-            )
+            return cosim_instances(ctrl, plant_fmu, setup, experiment, bar, intermediate)
 
 
 def experiment_times(

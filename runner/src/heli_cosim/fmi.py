@@ -160,3 +160,7 @@ class FmuInstance(Protocol):
         (as `terminate`), then fmi2Reset / fmi3Reset."""
 
     def free(self) -> None: ...
+
+    def c_functions(self) -> tuple[int, dict[str, int]] | None:
+        """The instance's handle and the addresses of its C functions, by FMI
+        name, for the native master (None: it has none, e.g. a test double)."""

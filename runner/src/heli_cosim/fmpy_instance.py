@@ -8,7 +8,7 @@ results, the names of derivatives and discrete-state updates, and the types."""
 from __future__ import annotations
 
 from collections.abc import Sequence
-from ctypes import POINTER, c_double, c_int32, c_uint
+from ctypes import POINTER, c_double, c_int32, c_uint, c_void_p, cast
 from functools import partial
 from typing import TYPE_CHECKING, Any, ClassVar
 
@@ -19,7 +19,7 @@ from .fmi import FMU, BoundCall, DiscreteStates, FmiVersion, FmuInstance, Interf
 
 if TYPE_CHECKING:
     from .fmu_log import FmuLog
-    from .intermediate import IntermediateInputs
+    from .intermediate import IntermediateCallback
 
 
 class FmpyInstance:
@@ -35,6 +35,8 @@ class FmpyInstance:
     #: setter (None: the version has no input derivatives)
     c_derivatives: ClassVar[tuple[str, str | None]]
     list_derivatives: ClassVar[tuple[str, str | None]]
+    #: the C functions the native master calls (those of the interface instantiated)
+    native_functions: ClassVar[tuple[str, ...]]
 
     def __init__(self, fmu: FMU, role: str):
         self.fmu = fmu
@@ -48,6 +50,17 @@ class FmpyInstance:
     def exit_initialization_mode(self) -> None:
         self.fmu.exitInitializationMode()
         self.initialized = True
+
+    def c_functions(self) -> tuple[int, dict[str, int]] | None:
+        """The instance's handle and the addresses of the C functions fmpy
+        calls it through (`_functions`, where the benchmark's stand-ins go
+        too), for the native master; None without them (a test double)."""
+        functions = getattr(self.fmu, "_functions", None)
+        component = getattr(self.fmu, "component", None)
+        if not isinstance(functions, dict) or not isinstance(component, int):
+            return None
+        addresses = {name: cast(functions[name], c_void_p).value for name in self.native_functions if name in functions}
+        return component, {name: a for name, a in addresses.items() if a}
 
     def set_values(self, type_name: str, vrs: Sequence[int], values: Sequence[Any]) -> None:
         setter = self.setters.get(type_name)
@@ -170,6 +183,9 @@ class Fmi2Instance(FmpyInstance):
     list_real = ("getReal", "setReal")
     c_derivatives = ("fmi2GetRealOutputDerivatives", "fmi2SetRealInputDerivatives")
     list_derivatives = ("getRealOutputDerivatives", "setRealInputDerivatives")
+    native_functions = (
+        *c_real, "fmi2DoStep", *c_derivatives, "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives"
+    )
 
     @classmethod
     def instantiate(
@@ -229,6 +245,10 @@ class Fmi3Instance(FmpyInstance):
     # FMI 3.0 has output derivatives but no input derivatives (no fmi3SetInputDerivatives)
     c_derivatives = ("fmi3GetOutputDerivatives", None)
     list_derivatives = ("getOutputDerivatives", None)
+    native_functions = (
+        *c_real, "fmi3DoStep", "fmi3GetOutputDerivatives", "fmi3SetTime", "fmi3SetContinuousStates",
+        "fmi3GetContinuousStateDerivatives",
+    )
 
     def __init__(self, fmu: FMU, role: str):
         super().__init__(fmu, role)
@@ -244,7 +264,7 @@ class Fmi3Instance(FmpyInstance):
         role: str,
         logging_on: bool,
         log: FmuLog | None = None,
-        intermediate: IntermediateInputs | None = None,
+        intermediate: IntermediateCallback | None = None,
     ) -> Fmi3Instance:
         from fmpy.fmi3 import FMU3Model, FMU3Slave
 
@@ -288,19 +308,30 @@ class Fmi3Instance(FmpyInstance):
     def do_step(self, t: float, h: float) -> None:
         # eventHandlingNeeded means nothing without Event Mode (eventModeUsed = false)
         _, terminate, early_return, last_time = self.fmu.doStep(t, h)
-        if terminate:
-            raise RunnerError(f"{self.role} FMU asked to terminate the simulation in doStep at t = {t:.9g} s")
-        if early_return:
-            raise RunnerError(
-                f"{self.role} FMU returned early from doStep at t = {last_time:.9g} s "
-                f"(step {t:.9g} + {h:.9g} s) although earlyReturnAllowed = false"
-            )
+        ended = step_ended(self.role, t, h, terminate, early_return, last_time)
+        if ended is not None:
+            raise ended
 
     def get_derivatives(self, pdx: Any, nx: int) -> None:
         self.fmu.getContinuousStateDerivatives(pdx, nx)
 
     def update_discrete_states(self) -> DiscreteStates:
         return _discrete_states(self.fmu.updateDiscreteStates())
+
+
+def step_ended(
+    role: str, t: float, h: float, terminate: bool, early_return: bool, last_time: float
+) -> RunnerError | None:
+    """The error of an FMI 3.0 doStep from `t` by `h` that asked to terminate
+    or returned early (neither: None)."""
+    if terminate:
+        return RunnerError(f"{role} FMU asked to terminate the simulation in doStep at t = {t:.9g} s")
+    if early_return:
+        return RunnerError(
+            f"{role} FMU returned early from doStep at t = {last_time:.9g} s "
+            f"(step {t:.9g} + {h:.9g} s) although earlyReturnAllowed = false"
+        )
+    return None
 
 
 def instantiate(
@@ -311,7 +342,7 @@ def instantiate(
     role: str,
     logging_on: bool,
     log: FmuLog | None = None,
-    intermediate: IntermediateInputs | None = None,
+    intermediate: IntermediateCallback | None = None,
 ) -> FmuInstance:
     """An instance of the extracted FMU in `unzip_dir` for `interface`, of the
     class for its version; its messages go to `log` (fmpy's printing logger

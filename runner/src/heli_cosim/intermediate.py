@@ -5,22 +5,42 @@ step where it evaluates its inputs (its RK4 stages); the callback sets them
 extrapolated from the plant's output derivatives at the communication point:
 u + u' s (+ u'' s^2/2), and the measured attitude on SO(3),
 R exp((w s + w' s^2/2)^x) with w = (R^T R')^v, w' = (R^T R'')^v (the
-antisymmetric part), as the FMI 2.0 controller does with input derivatives."""
+antisymmetric part), as the FMI 2.0 controller does with input derivatives.
+
+`IntermediateInputs` is the fmpy master's answer, in Python; the native
+master answers in heli_cosim_native (the same operations: numpy's 3x3
+products are OpenBLAS's fused multiply-adds, its sin and cos the C
+library's) with the callback `native.NativeIntermediate` names. Either is
+made before the controller is instantiated: its `callback` and `required`
+go to fmi3InstantiateCoSimulation."""
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
 from .errors import RunnerError
 
 if TYPE_CHECKING:
-    from .connections import Connections
+    from .coupling import DerivativeTransfer
     from .fmi import BoundCall, FmuInstance
 
-#: the measured attitude's entries, row by row
-ATTITUDE = [f"R_{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
+
+class IntermediateCallback(Protocol):
+    """What an FMI 3.0 Co-Simulation instance is instantiated with to take
+    its inputs inside its steps."""
+
+    #: the fmi3IntermediateUpdateCallback: a Python function, or the address
+    #: of a native one
+    callback: Any
+    #: requiredIntermediateVariables: the inputs it sets
+    required: list[int]
+
+
+def callback_failed(e: BaseException) -> RunnerError:
+    """The error a failure inside the callback raises (from `e`) once the step returns."""
+    return RunnerError(f"the intermediate-update callback failed: {e}")
 
 
 def vee(m: np.ndarray) -> np.ndarray:
@@ -41,24 +61,21 @@ def so3_exp(w: np.ndarray) -> np.ndarray:
 
 
 class IntermediateInputs:
-    """The controller's inputs connected to plant outputs, extrapolated for
-    its intermediate-update callback. Made before the controller is
-    instantiated (`callback` and `required` go to fmi3InstantiateCoSimulation),
-    bound to the pair once initialised (`bind`), told each communication
-    point (`start_step`)."""
+    """The target's inputs of an intermediate transfer (the controller's,
+    connected to plant outputs), extrapolated for its intermediate-update
+    callback. Made before the target is instantiated, bound to the pair once
+    initialised (`bind`), told each communication point (`start_step`)."""
 
-    def __init__(self, connections: Connections):
-        pairs = connections.to_controller
-        names = [b.name for _, b in pairs]
-        #: requiredIntermediateVariables: the controller inputs it sets
-        self.required = [int(b.valueReference) for _, b in pairs]
-        self._plant_vrs = [int(a.valueReference) for a, _ in pairs]
-        self._attitude = [names.index(n) for n in ATTITUDE] if all(n in names for n in ATTITUDE) else None
-        self._values = np.zeros(len(pairs))
+    def __init__(self, transfer: DerivativeTransfer):
+        #: requiredIntermediateVariables: the inputs it sets
+        self.required = list(transfer.inputs)
+        self._source_vrs = list(transfer.outputs)
+        self._attitude = None if transfer.attitude is None else list(transfer.attitude)
+        self._values = np.zeros(len(self.required))
         self._order = 0
         self._t = 0.0
-        self._base = np.zeros(len(pairs))
-        self._rates = np.zeros((0, len(pairs)))
+        self._base = np.zeros(len(self.required))
+        self._rates = np.zeros((0, len(self.required)))
         self._r0 = np.eye(3)
         self._body_rates: list[np.ndarray] = []
         self._read_rates: BoundCall = lambda: None
@@ -70,9 +87,9 @@ class IntermediateInputs:
         #: function alive with the instance)
         self.callback = self._update
 
-    def bind(self, order: int, base: np.ndarray, ctrl: FmuInstance, plant: FmuInstance) -> None:
-        """Extrapolate to `order` (1 or 2) from `base`, the controller inputs as
-        set at each communication point, and the plant's output derivatives."""
+    def bind(self, order: int, base: np.ndarray, target: FmuInstance, source: FmuInstance) -> None:
+        """Extrapolate to `order` (1 or 2) from `base`, the target's inputs as
+        set at each communication point, and the source's output derivatives."""
         if order < 1:
             raise RunnerError(f"intermediate inputs need an extrapolation order >= 1, not {order}")
         n = len(self.required)
@@ -80,11 +97,11 @@ class IntermediateInputs:
         flat = np.zeros(order * n)
         self._rates = flat.reshape(order, n)
         orders = [k for k in range(1, order + 1) for _ in range(n)]
-        self._read_rates = plant.bind_output_derivatives(self._plant_vrs * order, orders, flat)
-        _, self._write = ctrl.bind_reals(self.required, self._values)
+        self._read_rates = source.bind_output_derivatives(self._source_vrs * order, orders, flat)
+        _, self._write = target.bind_reals(self.required, self._values)
 
     def start_step(self, t: float) -> None:
-        """The communication point `t`: the plant's output derivatives there
+        """The communication point `t`: the source's output derivatives there
         (read after its new inputs are set), and the attitude's body rates."""
         self._t = t
         self._read_rates()
@@ -97,7 +114,7 @@ class IntermediateInputs:
         """Raise what the callback met during the last step, if anything."""
         if self.error is not None:
             e, self.error = self.error, None
-            raise RunnerError(f"the intermediate-update callback failed: {e}") from e
+            raise callback_failed(e) from e
 
     def _update(
         self,

@@ -15,16 +15,22 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable
 from ctypes import POINTER, c_double
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .connections import Side
-from .cosim import experiment_times
+from .cosim import Master, experiment_times, initialize
+from .coupling import Coupling
 from .errors import RunnerError
 from .fmi import DiscreteStates, FmuInstance, Interface
-from .instances import Coupling, Recorder, Setup, instance_pair, prepare
+from .instances import instance_pair
 from .progress import Progress
+from .recorder import Recorder
+from .setup import Setup, prepare
+
+if TYPE_CHECKING:
+    from .native import NativeRhs
 
 METHODS = ("RK45", "RK23", "DOP853", "Radau", "BDF", "LSODA")
 MAX_EVENT_ITERATIONS = 100
@@ -57,9 +63,12 @@ class States:
 
 
 class Loop:
-    """The coupled ME system of controller + plant."""
+    """The coupled ME system of controller + plant; the right-hand side
+    evaluated by `master` (natively: one call an evaluation)."""
 
-    def __init__(self, ctrl: FmuInstance, plant: FmuInstance, setup: Setup, coupling: Coupling):
+    def __init__(
+        self, ctrl: FmuInstance, plant: FmuInstance, setup: Setup, coupling: Coupling, master: Master = Master.NATIVE
+    ):
         self.ctrl, self.plant = ctrl, plant
         self.instances = (ctrl, plant)
         self.coupling = coupling
@@ -69,6 +78,11 @@ class Loop:
         self.sp = States(plant, self.np_)
         self.n = self.nc + self.np_
         self.n_rhs = 0
+        self.native: NativeRhs | None = None
+        if master is Master.NATIVE:
+            from .native import NativeRhs
+
+            self.native = NativeRhs(self.instances, coupling.plan, (self.nc, self.np_))
 
     # state vector layout: [controller states, plant states]
     def get_states(self) -> np.ndarray:
@@ -88,6 +102,8 @@ class Loop:
     def rhs(self, t: float, x: np.ndarray) -> np.ndarray:
         """Time and states of both FMUs, the exchange of the connected outputs, the derivatives."""
         self.n_rhs += 1
+        if self.native is not None:
+            return self.native(t, x)
         self.set_time_and_states(t, x)
         self.coupling.propagate()
         return np.concatenate([self.sc.derivatives(), self.sp.derivatives()])
@@ -161,8 +177,10 @@ def me_instances(
     max_step: float = math.inf,
     progress: Progress | None = None,
     stats: dict[str, Any] | None = None,
+    master: Master = Master.NATIVE,
 ) -> tuple[list[str], np.ndarray]:
-    """Run the ME loop on two instantiated models (of either FMI version)."""
+    """Run the ME loop on two instantiated models (of either FMI version);
+    `master` evaluates the right-hand side."""
     import scipy.integrate as si
 
     if method not in METHODS:
@@ -175,15 +193,13 @@ def me_instances(
     if max_step is None or not max_step > 0:
         max_step = math.inf
 
-    from .cosim import initialize
-
     try:
         coupling = initialize(ctrl, plant, setup, start, stop, tolerance=rtol)
     except RunnerError:  # says what failed already; a refused value keeps its exit code
         raise
     except Exception as e:
         raise RunnerError(f"model exchange failed in initialisation at t = {start:.6g} s: {e}") from e
-    loop = Loop(ctrl, plant, setup, coupling)
+    loop = Loop(ctrl, plant, setup, coupling, master)
     if loop.n == 0:
         raise RunnerError("neither FMU has continuous states; use --interface co-simulation")
     rec = Recorder(setup.names, len(grid))
@@ -281,6 +297,7 @@ def run_model_exchange(
     setup: Setup | None = None,
     logging_on: bool = False,
     stats: dict[str, Any] | None = None,
+    master: Master = Master.NATIVE,
 ) -> tuple[list[str], np.ndarray]:
     """Closed loop in Model Exchange, one scipy solver over both FMUs' states.
 
@@ -292,5 +309,5 @@ def run_model_exchange(
     with instance_pair(setup, Interface.MODEL_EXCHANGE, logging_on) as (ctrl, plant_fmu):
         with Progress(start, stop, enabled=progress) as bar:
             return me_instances(
-                ctrl, plant_fmu, setup, start, stop, output_interval, rtol, atol, method, max_step, bar, stats
+                ctrl, plant_fmu, setup, start, stop, output_interval, rtol, atol, method, max_step, bar, stats, master
             )

@@ -14,9 +14,10 @@ from collections.abc import Iterable, Mapping, Sequence
 import numpy as np
 
 from .connections import load_side
+from .coupling import RealIO
 from .errors import RunnerError
 from .fmi import FmiVersion, Interface, Variable
-from .instances import Instance, RealIO
+from .instances import Instance
 from .modelexchange import MAX_EVENT_ITERATIONS, States
 from .parameters import Assignment, apply_assignments, convert_value
 

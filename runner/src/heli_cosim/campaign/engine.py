@@ -16,6 +16,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..cosim import Master
 from .spec import Campaign, CampaignError, Run
 from .store import Store, fmu_files
 from .worker import Chunk, run_chunk
@@ -162,9 +163,10 @@ def run(
     resume: bool = False,
     progress: bool = True,
     tls: Tls | None = None,
+    master: Master = Master.NATIVE,
 ) -> Outcome:
-    """Fly the campaign's missing runs into `out`, then merge the table (what
-    it does, logged at INFO; a chunk given up, at WARNING)."""
+    """Fly the campaign's missing runs into `out` with `master`, then merge the
+    table (what it does, logged at INFO; a chunk given up, at WARNING)."""
     store = Store(out)
     fmus = fmu_files(c)
     manifest = store.open(c, fmus, resume)
@@ -175,7 +177,7 @@ def run(
         log.info(f"{c.name}: {c.n_runs} runs, {len(done)} already in {out}, {len(todo)} to run")
         if todo:
             t0 = time.perf_counter()
-            _fly(c, store, manifest, fmus, todo, outcome, scheduler, workers, chunk_size, progress, tls)
+            _fly(c, store, manifest, fmus, todo, outcome, scheduler, workers, chunk_size, progress, tls, master)
             outcome.wall_s = time.perf_counter() - t0
         store.merge(c)
         return outcome
@@ -205,6 +207,7 @@ def _fly(
     chunk_size: int | None,
     progress: bool,
     tls: Tls | None,
+    master: Master,
 ) -> None:
     from distributed import as_completed
     from distributed.scheduler import KilledWorker
@@ -219,7 +222,7 @@ def _fly(
         chunks = [todo[i : i + size] for i in range(0, len(todo), size)]
         store.add_session(
             manifest, scheduler=client.scheduler.address, workers=outcome.workers, chunk_size=size,
-            runs_scheduled=len(todo), resumed=outcome.already_done > 0,
+            runs_scheduled=len(todo), resumed=outcome.already_done > 0, master=master.value,
         )
         blobs = {}
         for f, path in zip(fmus, (c.controller, c.plant)):
@@ -230,7 +233,7 @@ def _fly(
         by_key = {}
         t_submit = time.perf_counter()
         for runs in chunks:
-            task = Chunk(runs, fmus, c.experiment, c.metrics, c.limits, c.traces)
+            task = Chunk(runs, fmus, c.experiment, c.metrics, c.limits, c.traces, master)
             fut = client.submit(run_chunk, task, blob_future, pure=False, retries=0)
             by_key[fut.key] = (fut, runs)
         bar = Bar(len(todo), progress)

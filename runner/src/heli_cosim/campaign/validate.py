@@ -30,9 +30,9 @@ from typing import Any
 from ..connections import Side, load_side
 from ..errors import RunnerError
 from ..fmi import FLOAT_TYPES, INTEGER_TYPES, Interface, Variable
-from ..instances import prepare
 from ..modelexchange import METHODS
 from ..parameters import Assignment, convert_value
+from ..setup import prepare
 from ..summary import METRICS
 from .spec import Axis, Campaign, CampaignError, Draw, Experiment, Traces, spec_value
 from .toml_lines import Where

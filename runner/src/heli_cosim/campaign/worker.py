@@ -21,13 +21,14 @@ from typing import Any
 import numpy as np
 
 from ..connections import Side, load_side
-from ..cosim import cosim_instances, intermediate_inputs
+from ..cosim import CsExperiment, Master, cosim_instances, intermediate_inputs
 from ..errors import RunnerError
 from ..files import sha256_of
 from ..fmi import FmuInstance, Interface
-from ..instances import Instance, Setup, prepare
-from ..intermediate import IntermediateInputs
+from ..instances import Instance
+from ..intermediate import IntermediateCallback
 from ..modelexchange import me_instances
+from ..setup import Setup, prepare
 from ..summary import flat_metrics, kappa_f, summarize
 from .spec import Experiment, Run, Traces
 
@@ -55,6 +56,8 @@ class Chunk:
     metrics: list[str]
     limits: dict[str, float]
     traces: Traces | None = None
+    #: who flies each run (heli-campaign --master)
+    master: Master = Master.NATIVE
 
 
 @dataclass
@@ -164,7 +167,7 @@ class Pair:
     """The two instances a chunk flies, re-instantiated after a failed run."""
 
     def __init__(
-        self, controller: Side, plant: Side, interface: Interface, intermediate: IntermediateInputs | None = None
+        self, controller: Side, plant: Side, interface: Interface, intermediate: IntermediateCallback | None = None
     ):
         self.sides, self.interface = (controller, plant), interface
         #: the FMI 3.0 controller's inputs inside its steps, for every run
@@ -204,23 +207,15 @@ def fly(
     plant: FmuInstance,
     setup: Setup,
     e: Experiment,
-    intermediate: IntermediateInputs | None = None,
+    intermediate: IntermediateCallback | None = None,
+    master: Master = Master.NATIVE,
 ) -> tuple[list[str], np.ndarray]:
-    """One run in the runner's loop of the experiment's interface."""
+    """One run in the runner's loop of the experiment's interface, by `master`."""
     if e.interface is Interface.CO_SIMULATION:
-        return cosim_instances(
-            ctrl,
-            plant,
-            setup,
-            e.start,
-            e.stop,
-            e.step,
-            e.output_interval,
-            input_derivatives=e.input_derivatives,
-            intermediate=intermediate,
-        )
+        cs = CsExperiment(e.start, e.stop, e.step, e.output_interval, e.input_derivatives, master)
+        return cosim_instances(ctrl, plant, setup, cs, intermediate=intermediate)
     return me_instances(
-        ctrl, plant, setup, e.start, e.stop, e.output_interval, e.rtol, e.atol, e.method, e.max_step
+        ctrl, plant, setup, e.start, e.stop, e.output_interval, e.rtol, e.atol, e.method, e.max_step, master=master
     )
 
 
@@ -241,7 +236,7 @@ def run_chunk(chunk: Chunk, blobs: dict[str, bytes]) -> ChunkResult:
     controller, plant = (side_of(f, blobs[f.sha256]) for f in chunk.fmus)
     e = chunk.experiment
     order = e.input_derivatives if e.interface is Interface.CO_SIMULATION else 0
-    pair = Pair(controller, plant, e.interface, intermediate_inputs(prepare(controller, plant), order))
+    pair = Pair(controller, plant, e.interface, intermediate_inputs(prepare(controller, plant), order, chunk.master))
     result = ChunkResult([])
     worker = worker_name()
     loaded = {f"{s.role}_sha256": LOADED[str(s.path)] for s in (controller, plant)}
@@ -269,7 +264,7 @@ def fly_one(
     try:
         pair_flown = ci, pi = pair.fresh()  # an FMU that cannot be instantiated breaks each run
         setup = prepare(controller, plant, run.specs())
-        names, data = fly(ci.instance, pi.instance, setup, chunk.experiment, pair.intermediate)
+        names, data = fly(ci.instance, pi.instance, setup, chunk.experiment, pair.intermediate, chunk.master)
     except RunnerError as e:
         status = BROKEN
         said = [f"{i.instance.role}: {i.log.last_problem()}" for i in pair_flown if i.log.last_problem()]

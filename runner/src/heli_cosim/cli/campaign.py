@@ -10,7 +10,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from ..fmi import Interface
-from .common import add_out, add_quiet, configure_logging, option, run, say_unless
+from .common import add_master, add_out, add_quiet, configure_logging, option, run, say_unless
 
 #: the exit code of a campaign that flew every run, some of them broken
 SOME_BROKEN = 3
@@ -41,6 +41,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--resume", action="store_true", help="run only the runs missing from --out, then merge")
     p.add_argument("--check", action="store_true", help="check the campaign file, print its runs' count, run nothing")
     p.add_argument("--no-plots", action="store_true", help="do not write the figures")
+    add_master(p)
     add_quiet(p)
     return p
 
@@ -75,6 +76,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 def _run(args: argparse.Namespace, say: Callable[..., Any]) -> int:
     from ..campaign import engine, validate
     from ..campaign.worker import BROKEN, OK
+    from ..cosim import Master
 
     c = validate.load(args.campaign)
     varied = [a.name for a in c.axes if a.varied]
@@ -92,7 +94,7 @@ def _run(args: argparse.Namespace, say: Callable[..., Any]) -> int:
         outcome = engine.run(
             c, args.out, scheduler=args.scheduler, workers=args.workers, chunk_size=args.chunk_size,
             tls=engine.Tls(args.tls_ca_file, args.tls_cert, args.tls_key) if args.tls_ca_file else None,
-            resume=args.resume, progress=not args.quiet,
+            resume=args.resume, progress=not args.quiet, master=Master(args.master),
         )
     import pyarrow.parquet as pq
 

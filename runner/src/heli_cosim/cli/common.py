@@ -30,6 +30,15 @@ def add_set(p: argparse.ArgumentParser, help: str) -> None:
     p.add_argument("--set", dest="params", action="append", default=[], metavar="NAME=VALUE", help=help)
 
 
+def add_master(p: argparse.ArgumentParser) -> None:
+    """`--master`: who steps the closed loop (the runs are the same bit for bit)."""
+    p.add_argument(
+        "--master", choices=["native", "fmpy"], default="native",
+        help="native: the loop in Rust (heli_cosim_native) on fmpy's instances, no Python per step; fmpy: the "
+        "runner's Python over fmpy's calls, the reference (default: %(default)s)",
+    )
+
+
 def add_quiet(p: argparse.ArgumentParser) -> None:
     p.add_argument("--quiet", action="store_true", help="print errors only")
 

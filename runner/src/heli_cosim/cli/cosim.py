@@ -12,13 +12,23 @@ from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
 from ..connections import load_side
-from ..cosim import MAX_INPUT_DERIVATIVES
+from ..cosim import MAX_INPUT_DERIVATIVES, Master
 from ..errors import RunnerError
 from ..fmi import FmiVersion, Interface
-from ..instances import prepare
 from ..modelexchange import METHODS
 from ..parameters import parse_set
-from .common import add_out, add_quiet, add_set, configure_logging, option, run, say_unless, show_warnings
+from ..setup import prepare
+from .common import (
+    add_master,
+    add_out,
+    add_quiet,
+    add_set,
+    configure_logging,
+    option,
+    run,
+    say_unless,
+    show_warnings,
+)
 
 if TYPE_CHECKING:
     from ..report import FlownRun
@@ -74,6 +84,7 @@ def build_parser() -> argparse.ArgumentParser:
         "and the controller's canInterpolateInputs or providesIntermediateUpdate; 0: the inputs held over each step)",
     )
     p.add_argument("--output-interval", type=float, default=0.01, help="recording interval [s] (default: %(default)s)")
+    add_master(p)
     add_set(
         p,
         "set a parameter (repeatable); prefix plant. or controller. to target one FMU "
@@ -167,10 +178,11 @@ def _fly(
             f"{'' if args.input_derivatives is not None else ' (the highest both FMUs declare)'}"
             f", output every {args.output_interval:g} s"
         )
-        names, data = run_cosim(
-            controller, plant, stop, step, args.output_interval, start_time=start, progress=progress,
-            setup=setup, logging_on=args.fmi_logging, input_derivatives=order,
-        )
+        with option("--master", about="master"):
+            names, data = run_cosim(
+                controller, plant, stop, step, args.output_interval, start_time=start, progress=progress,
+                setup=setup, logging_on=args.fmi_logging, input_derivatives=order, master=Master(args.master),
+            )
         meta: dict[str, Any] = {"interface": interface.value, "step": step, "input_derivatives": order}
     else:
         if args.input_derivatives is not None:
@@ -180,11 +192,12 @@ def _fly(
             f"{'' if math.isinf(args.max_step) else f' max_step {args.max_step:g}'}"
             f", output every {args.output_interval:g} s"
         )
-        names, data = run_model_exchange(
-            controller, plant, stop, args.output_interval, rtol=args.rtol, atol=args.atol, method=args.method,
-            max_step=args.max_step, start_time=start, progress=progress, setup=setup,
-            logging_on=args.fmi_logging, stats=stats,
-        )
+        with option("--master", about="master"):
+            names, data = run_model_exchange(
+                controller, plant, stop, args.output_interval, rtol=args.rtol, atol=args.atol, method=args.method,
+                max_step=args.max_step, start_time=start, progress=progress, setup=setup,
+                logging_on=args.fmi_logging, stats=stats, master=Master(args.master),
+            )
         meta = {
             "interface": interface.value,
             "method": args.method,

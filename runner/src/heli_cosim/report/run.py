@@ -13,8 +13,8 @@ import numpy as np
 
 from ..connections import Side
 from ..files import sha256_of
-from ..instances import Setup
 from ..parameters import convert_value
+from ..setup import Setup
 from ..summary import AXES, e_R_norm, vector
 from .page import TRACE_POINTS, envelope, esc, figure_div, page, stride, table, write
 from .table import summary_rows
