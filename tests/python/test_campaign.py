@@ -164,11 +164,14 @@ def without_circumstances(table: list[dict]) -> list[dict]:
 
 @pytest.fixture(scope="module")
 def killed_worker_campaign(cluster, sixteen, tmp_path_factory):
-    """The 16 runs through --scheduler, one worker SIGKILLed while it flies a chunk."""
+    """The 16 runs through --scheduler, one worker SIGKILLed while it flies a
+    chunk; by the fmpy master, whose runs last long enough to be caught in
+    flight (the native one's take some 10 ms)."""
     from distributed import Client
 
     out = tmp_path_factory.mktemp("killed") / "out"
-    p = campaign([sixteen, "--out", str(out), "--scheduler", cluster.address, "--chunk-size", "1"])
+    args = [sixteen, "--out", str(out), "--scheduler", cluster.address, "--chunk-size", "1", "--master", "fmpy"]
+    p = campaign(args)
     victim, proc = next(iter(cluster.workers.items()))
     killed_while_busy = False
     with Client(cluster.address, timeout="30s") as client:
@@ -215,10 +218,24 @@ def test_rows_equal_heli_cosim_runs_bit_for_bit(killed_worker_campaign, sixteen,
         assert got == expected, row["run_id"]  # ==, not approx: the same floats
 
 
+def test_the_native_master_flies_the_fmpy_masters_table(killed_worker_campaign, cluster, sixteen, tmp_path):
+    """heli-campaign by default (the native master) against --master fmpy (the
+    runner's Python loop, the reference): the same table, field for field,
+    but for when and where each run was flown."""
+    out = tmp_path / "out"
+    rc, _, stderr = finish(campaign([sixteen, "--out", str(out), "--scheduler", cluster.address]))
+    assert rc == 0, stderr
+    assert without_circumstances(rows(out)) == without_circumstances(rows(killed_worker_campaign[3]))
+    assert [s["master"] for s in json.loads((out / "campaign.json").read_text())["sessions"]] == ["native"]
+    fmpy = json.loads((killed_worker_campaign[3] / "campaign.json").read_text())["sessions"]
+    assert [s["master"] for s in fmpy] == ["fmpy"]
+
+
 def test_resume_after_sigint_flies_only_the_missing_runs(killed_worker_campaign, sixteen, tmp_path):
     out = tmp_path / "out"
     parts = out / "parts"
-    p = campaign([sixteen, "--out", str(out), "--workers", "1", "--chunk-size", "1"])
+    # the fmpy master, whose runs are long enough to be interrupted mid-campaign; the native one resumes
+    p = campaign([sixteen, "--out", str(out), "--workers", "1", "--chunk-size", "1", "--master", "fmpy"])
     deadline = time.monotonic() + 120
     while p.poll() is None and time.monotonic() < deadline:
         if parts.is_dir() and len(list(parts.glob("part-*.parquet"))) >= 2:
@@ -268,9 +285,11 @@ BREAKS = """
 """
 
 
-def test_a_broken_run_is_a_row_with_its_reason(cluster, controller_fmu, hifi_fmu, tmp_path):
+@pytest.mark.parametrize("master", ["native", "fmpy"])
+def test_a_broken_run_is_a_row_with_its_reason(cluster, controller_fmu, hifi_fmu, tmp_path, master):
     path = campaign_file(tmp_path / "breaks.toml", controller_fmu, hifi_fmu, BREAKS)
-    rc, stdout, stderr = finish(campaign([path, "--out", str(tmp_path / "out"), "--scheduler", cluster.address]))
+    args = [path, "--out", str(tmp_path / "out"), "--scheduler", cluster.address, "--master", master]
+    rc, stdout, stderr = finish(campaign(args))
     assert rc == 3, stderr  # every run flown, some broken
     assert "heli-campaign: 3 of 4 runs broken" in stderr
     assert "4 of 4 runs in" in stdout and ": 1 ok, 3 broken" in stdout
