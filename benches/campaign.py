@@ -15,7 +15,9 @@
               heli-cosim loop (run_cosim + summarize, serially, in this process).
 
     .venv/bin/python benches/campaign.py [reset|throughput|overhead|all] [--runs 24] [--stop-time 60]
-        [--repeat 3] [--quick]
+        [--repeat 3] [--master native|fmpy] [--quick]
+
+--master: who flies the runs (heli-campaign --master; the plain loop too).
 """
 
 from __future__ import annotations
@@ -30,7 +32,7 @@ from pathlib import Path
 from typing import Any
 
 from heli_cosim.campaign import engine, spec, validate
-from heli_cosim.cosim import initialize, run_cosim
+from heli_cosim.cosim import Master, initialize, run_cosim
 from heli_cosim.fmi import Interface
 from heli_cosim.instances import Instance
 from heli_cosim.setup import prepare
@@ -137,7 +139,7 @@ def worker_cpu(client: Any) -> float:
     return sum(client.run(time.process_time).values())
 
 
-def fly_campaign(c: spec.Campaign, workers: int) -> tuple[engine.Outcome, float]:
+def fly_campaign(c: spec.Campaign, workers: int, master: Master) -> tuple[engine.Outcome, float]:
     """The campaign on a LocalCluster of `workers` made here (heli-campaign's
     own settings), passed to it as --scheduler would be; (outcome, CPU seconds
     of the workers)."""
@@ -148,19 +150,22 @@ def fly_campaign(c: spec.Campaign, workers: int) -> tuple[engine.Outcome, float]
         sec = cluster.security
         tls = engine.Tls(sec.tls_ca_file, sec.tls_client_cert, sec.tls_client_key)
         with tempfile.TemporaryDirectory() as out:
-            o = engine.run(c, os.path.join(out, "c"), scheduler=cluster.scheduler_address, progress=False, tls=tls)
+            o = engine.run(
+                c, os.path.join(out, "c"), scheduler=cluster.scheduler_address, progress=False, tls=tls, master=master
+            )
         return o, worker_cpu(client) - cpu0
 
 
-def bench_throughput(runs: int, stop: float, repeat: int) -> None:
+def bench_throughput(runs: int, stop: float, repeat: int, master: Master) -> None:
     rates: dict[int, list[float]] = {1: [], 2: []}
     with tempfile.TemporaryDirectory() as d:
         c = campaign_file(d, runs, stop)
         for _ in range(repeat):
             for w in (1, 2):
-                o, _ = fly_campaign(c, w)
+                o, _ = fly_campaign(c, w, master)
                 rates[w].append(o.ran / o.fly_s)
-    print(f"## Campaign throughput: {runs} runs of {stop:g} s at 1 ms on a LocalCluster (median of {repeat})\n")
+    print(f"## Campaign throughput, {master.value} master: {runs} runs of {stop:g} s at 1 ms on a LocalCluster "
+          f"(median of {repeat})\n")
     print("| workers | runs/s |")
     print("| --- | --- |")
     for w, r in rates.items():
@@ -170,7 +175,7 @@ def bench_throughput(runs: int, stop: float, repeat: int) -> None:
           f"os.cpu_count() = {os.cpu_count()}\n")
 
 
-def bench_overhead(runs: int, stop: float, repeat: int) -> None:
+def bench_overhead(runs: int, stop: float, repeat: int, master: Master) -> None:
     """Wall and CPU time per run; the two alternate, ABBA, so that a machine
     whose load drifts (other builds) weighs on both alike."""
     with tempfile.TemporaryDirectory() as d:
@@ -182,21 +187,21 @@ def bench_overhead(runs: int, stop: float, repeat: int) -> None:
             t0, c0 = time.perf_counter(), time.process_time()
             for run in c.runs():
                 setup = prepare(CONTROLLER, PLANT, run.specs())
-                names, data = run_cosim(CONTROLLER, PLANT, stop, 0.001, 0.01, setup=setup)
+                names, data = run_cosim(CONTROLLER, PLANT, stop, 0.001, 0.01, setup=setup, master=master)
                 summarize(names, data, kappa_f=kappa_f(setup.controller, setup.assignments))
             wall["plain"].append((time.perf_counter() - t0) / runs)
             cpu["plain"].append((time.process_time() - c0) / runs)
 
         def fly_one_worker() -> None:
-            o, worker_s = fly_campaign(c, 1)
+            o, worker_s = fly_campaign(c, 1, master)
             wall["campaign"].append(o.fly_s / o.ran)
             cpu["campaign"].append(worker_s / o.ran)
 
         for k in range(repeat):
             for fly in (fly_plain, fly_one_worker) if k % 2 == 0 else (fly_one_worker, fly_plain):
                 fly()
-    print(f"## Campaign cost per run against the plain heli-cosim loop ({runs} runs of {stop:g} s, "
-          f"median of {repeat}, alternating)\n")
+    print(f"## Campaign cost per run against the plain heli-cosim loop, {master.value} master ({runs} runs of "
+          f"{stop:g} s, median of {repeat}, alternating)\n")
     print("| | wall s per run | CPU s per run |")
     print("| --- | --- | --- |")
     for key, label in (("plain", "plain: run_cosim + summarize, serially"), ("campaign", "heli-campaign, 1 worker")):
@@ -215,6 +220,7 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=24)
     ap.add_argument("--stop-time", type=float, default=60.0)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--master", choices=[m.value for m in Master], default=Master.NATIVE.value)
     ap.add_argument("--quick", action="store_true", help="a few short runs, so that the harness never rots")
     a = ap.parse_args()
     if a.quick:
@@ -222,9 +228,9 @@ def main() -> None:
     if a.what in ("reset", "all"):
         bench_reset(a.repeat, 20 if a.quick else 200)
     if a.what in ("throughput", "all"):
-        bench_throughput(a.runs, a.stop_time, a.repeat)
+        bench_throughput(a.runs, a.stop_time, a.repeat, Master(a.master))
     if a.what in ("overhead", "all"):
-        bench_overhead(a.runs, a.stop_time, a.repeat)
+        bench_overhead(a.runs, a.stop_time, a.repeat, Master(a.master))
 
 
 if __name__ == "__main__":

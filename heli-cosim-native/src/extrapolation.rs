@@ -14,6 +14,7 @@ pub type Matrix3 = [[f64; 3]; 3];
 
 /// (AᵀB if `transpose_a`, else AB) entry by entry: acc = 0, then
 /// acc = fma(a_ik, b_kj, acc) for k = 0, 1, 2 (numpy's matmul of 3×3 doubles).
+#[inline(always)]
 fn product_of(a: &Matrix3, b: &Matrix3, transpose_a: bool) -> Matrix3 {
     let mut c = [[0.0; 3]; 3];
     for (i, row) in c.iter_mut().enumerate() {
@@ -29,14 +30,30 @@ fn product_of(a: &Matrix3, b: &Matrix3, transpose_a: bool) -> Matrix3 {
     c
 }
 
-/// A B as numpy computes `a @ b`.
-pub fn product(a: &Matrix3, b: &Matrix3) -> Matrix3 {
-    product_of(a, b, false)
+/// [`product_of`] compiled for the CPU's fused multiply-add instruction
+/// (the same results as the C library's `fma`, which `mul_add` calls
+/// without it, a function call each).
+///
+/// # Safety
+/// The CPU must have FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma")]
+unsafe fn product_fma(a: &Matrix3, b: &Matrix3, transpose_a: bool) -> Matrix3 {
+    product_of(a, b, transpose_a)
+}
+
+fn fused_product(a: &Matrix3, b: &Matrix3, transpose_a: bool) -> Matrix3 {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("fma") {
+        // SAFETY: the CPU has FMA (just checked).
+        return unsafe { product_fma(a, b, transpose_a) };
+    }
+    product_of(a, b, transpose_a)
 }
 
 /// Aᵀ B as numpy computes `a.T @ b`.
 pub fn transpose_product(a: &Matrix3, b: &Matrix3) -> Matrix3 {
-    product_of(a, b, true)
+    fused_product(a, b, true)
 }
 
 /// (m - mᵀ)/2 as a vector: the ω of a skew-symmetric ω^×.
@@ -49,6 +66,7 @@ pub fn vee(m: &Matrix3) -> [f64; 3] {
 }
 
 /// exp(w^×) by Rodrigues' formula (its series near w = 0).
+#[inline(always)]
 pub fn so3_exp(w: [f64; 3]) -> Matrix3 {
     let theta2 = w[0] * w[0] + w[1] * w[1] + w[2] * w[2];
     let k = [[0.0, -w[2], w[1]], [w[2], 0.0, -w[0]], [-w[1], w[0], 0.0]];
@@ -58,7 +76,7 @@ pub fn so3_exp(w: [f64; 3]) -> Matrix3 {
         let theta = theta2.sqrt();
         (theta.sin() / theta, (1.0 - theta.cos()) / theta2)
     };
-    let kk = product(&k, &k);
+    let kk = product_of(&k, &k, false);
     let mut e = [[0.0; 3]; 3];
     for i in 0..3 {
         for j in 0..3 {
@@ -125,13 +143,39 @@ impl Extrapolation {
 
     /// The inputs at `time` into `u` (as long as the inputs).
     pub fn at(&self, time: f64, u: &mut [f64]) {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("fma") {
+            // SAFETY: the CPU has FMA (just checked).
+            return unsafe { self.at_fma(time, u) };
+        }
+        self.at_any(time, u)
+    }
+
+    /// [`Extrapolation::at`] compiled for the CPU's fused multiply-add (its
+    /// products only: no other operation is contracted).
+    ///
+    /// # Safety
+    /// The CPU must have FMA.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma")]
+    unsafe fn at_fma(&self, time: f64, u: &mut [f64]) {
+        self.at_any(time, u)
+    }
+
+    #[inline(always)]
+    fn at_any(&self, time: f64, u: &mut [f64]) {
         let s = time - self.t;
         let n = u.len();
         let half_s2 = 0.5 * s * s;
-        for (i, ui) in u.iter_mut().enumerate() {
-            *ui = self.base[i] + self.rates[i] * s;
-            if self.order > 1 {
-                *ui += self.rates[n + i] * half_s2;
+        let (first, second) = self.rates.split_at(n);
+        let linear = u.iter_mut().zip(self.base.iter().zip(first));
+        if self.order > 1 {
+            for ((ui, (b, r)), q) in linear.zip(second) {
+                *ui = (b + r * s) + q * half_s2;
+            }
+        } else {
+            for (ui, (b, r)) in linear {
+                *ui = b + r * s;
             }
         }
         if let Some(at) = &self.attitude {
@@ -141,7 +185,7 @@ impl Extrapolation {
                     *wi += ri * half_s2;
                 }
             }
-            let r = product(&self.r0, &so3_exp(w));
+            let r = product_of(&self.r0, &so3_exp(w), false);
             for (n, &i) in at.iter().enumerate() {
                 u[i] = r[n / 3][n % 3];
             }

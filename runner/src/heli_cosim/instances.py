@@ -20,6 +20,15 @@ if TYPE_CHECKING:
     from .setup import Setup
 
 
+def for_this_platform(member: str) -> bool:
+    """Whether an archive member is one fmpy may load here: all but the
+    binaries of other platforms (a fifth of the archive to unpack)."""
+    import fmpy
+
+    folders = member.split("/")
+    return folders[0] != "binaries" or (len(folders) > 2 and folders[1] in (fmpy.platform, fmpy.platform_tuple))
+
+
 class Instance:
     """An extracted and instantiated FMU of either FMI version; close() frees and cleans up.
     `log` holds the FMU's messages (printed too unless `echo_log` is off)."""
@@ -41,7 +50,7 @@ class Instance:
         if iface is None:
             raise RunnerError(f"{side.role} FMU {side.path} does not support {interface.fmi_name}")
         self.log = FmuLog(echo_log)
-        self.dir = extract(side.path)
+        self.dir = extract(side.path, include=for_this_platform)
         try:
             self.instance = instantiate(
                 side.fmi_version, side.md, self.dir, interface, side.role, logging_on, self.log, intermediate

@@ -1,6 +1,7 @@
 """What a Dask worker runs: a chunk of runs on one pair of FMU instances (of
-either FMI version), loaded once and reset between runs (terminate, then
-fmi2Reset / fmi3Reset: `FmuInstance.reset`), each run flown by the
+either FMI version), loaded once per worker thread and reset between runs
+(terminate, then fmi2Reset / fmi3Reset: `FmuInstance.reset`; `pair_for`
+keeps it for the next chunk of the same FMUs), each run flown by the
 runner's own loop (`cosim_instances` / `me_instances`) and summarised by the
 runner's `summarize`. A run that fails, also to instantiate its FMUs, is a
 row with status `broken` and the FMU's message; only a failure to read the
@@ -14,6 +15,7 @@ import os
 import shutil
 import stat
 import tempfile
+import threading
 import time
 from dataclasses import dataclass, field
 from typing import Any
@@ -202,6 +204,37 @@ class Pair:
         self.instances = None
 
 
+#: this process's pair of each thread (a worker may fly chunks on several
+#: threads at once) and what it was made for, kept from one chunk to the next
+#: of the same FMUs and loop (instantiated once, reset between runs);
+#: freed when the process exits
+_PAIRS: dict[int, tuple[tuple[Any, ...], Pair]] = {}
+
+
+def _free_pairs() -> None:
+    for _, pair in _PAIRS.values():
+        pair.discard()
+    _PAIRS.clear()
+
+
+def pair_for(controller: Side, plant: Side, e: Experiment, master: Master) -> Pair:
+    """This thread's pair for flying `e` by `master`: the last chunk's, if it
+    flew the same FMUs the same way, else a new one (the old one freed)."""
+    order = e.input_derivatives if e.interface is Interface.CO_SIMULATION else 0
+    key = (str(controller.path), str(plant.path), e.interface, order, master)
+    thread = threading.get_ident()
+    kept = _PAIRS.get(thread)
+    if kept is not None and kept[0] == key:
+        return kept[1]
+    if kept is not None:
+        kept[1].discard()
+    elif not _PAIRS:
+        atexit.register(_free_pairs)
+    pair = Pair(controller, plant, e.interface, intermediate_inputs(prepare(controller, plant), order, master))
+    _PAIRS[thread] = (key, pair)
+    return pair
+
+
 def fly(
     ctrl: FmuInstance,
     plant: FmuInstance,
@@ -234,9 +267,7 @@ def over_limits(metrics: dict[str, Any], limits: dict[str, float]) -> str | None
 def run_chunk(chunk: Chunk, blobs: dict[str, bytes]) -> ChunkResult:
     """Fly the chunk's runs in order; one row per run whatever happens to it."""
     controller, plant = (side_of(f, blobs[f.sha256]) for f in chunk.fmus)
-    e = chunk.experiment
-    order = e.input_derivatives if e.interface is Interface.CO_SIMULATION else 0
-    pair = Pair(controller, plant, e.interface, intermediate_inputs(prepare(controller, plant), order, chunk.master))
+    pair = pair_for(controller, plant, chunk.experiment, chunk.master)
     result = ChunkResult([])
     worker = worker_name()
     loaded = {f"{s.role}_sha256": LOADED[str(s.path)] for s in (controller, plant)}
@@ -248,8 +279,9 @@ def run_chunk(chunk: Chunk, blobs: dict[str, bytes]) -> ChunkResult:
             result.rows.append(row)
             if trace is not None:
                 result.traces[run.run_id] = trace
-    finally:
+    except BaseException:  # a pair in an unknown state is not kept
         pair.discard()
+        raise
     return result
 
 

@@ -1,0 +1,240 @@
+"""heli-cosim's Co-Simulation loop (60 s at 1 ms, recorded every 10 ms) by
+either master, against the FMUs alone, in one sitting:
+
+- floor:        the native loop, the fmpy loop and the floor (benches/examples/
+                cosim_floor.rs: a native master that records nothing and makes
+                the same FMI calls, the FMUs alone) for the FMI 2.0 pair, inputs
+                held and input derivatives 1; the three alternate run by run.
+                Medians, and the native loop over the floor.
+- intermediate: the FMI 3.0 pair at 10 ms with its inputs extrapolated inside
+                the controller's steps (the intermediate update) against the
+                same pair held, both loops flown side by side in one process in
+                alternating slices of 250 steps (so both see the same drift of
+                the machine): the ratio of their totals, by master.
+- share:        the time inside the FMUs: the loop beside the same loop on FMUs
+                whose hot functions return at once (x86-64 `xor eax, eax; ret`:
+                the master's own work is all that is left), interleaved the same
+                way; the FMUs' share of the loop, by master.
+
+    .venv/bin/python benches/cosim_loop.py [floor|intermediate|share|all] [--runs 5] [--stop-time 60] [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import ctypes
+import mmap
+import platform
+import statistics
+import subprocess
+import time
+from pathlib import Path
+from typing import Any
+
+from heli_cosim.cosim import CsExperiment, CsLoop, Master, input_derivative_order, intermediate_inputs
+from heli_cosim.fmi import FmiVersion, FmuInstance, Interface
+from heli_cosim.instances import instance_pair
+from heli_cosim.setup import Setup, prepare
+
+ROOT = Path(__file__).resolve().parent.parent
+FMI2 = (str(ROOT / "dist/HeliController.fmu"), str(ROOT / "dist/HeliPlant.fmu"))
+FMI3 = (str(ROOT / "dist/fmi3/HeliController.fmu"), str(ROOT / "dist/fmi3/HeliPlant.fmu"))
+FLOOR = ROOT / "target/release/examples/cosim_floor"
+#: the functions the loop calls every step, by FMI version
+HOT = {
+    FmiVersion.FMI2: (
+        "fmi2GetReal", "fmi2SetReal", "fmi2DoStep", "fmi2GetRealOutputDerivatives", "fmi2SetRealInputDerivatives"
+    ),
+    FmiVersion.FMI3: ("fmi3GetFloat64", "fmi3SetFloat64", "fmi3DoStep", "fmi3GetOutputDerivatives"),
+}
+SLICE = 250  # steps
+
+
+class ReturnsAtOnce:
+    """A native function that returns 0 without touching its arguments."""
+
+    def __init__(self) -> None:
+        self.page = mmap.mmap(-1, mmap.PAGESIZE, prot=mmap.PROT_READ | mmap.PROT_WRITE | mmap.PROT_EXEC)
+        self.page.write(bytes([0x31, 0xC0, 0xC3]))  # xor eax, eax; ret
+        self.address = ctypes.addressof(ctypes.c_char.from_buffer(self.page))
+
+    def stand_in_for(self, instance: FmuInstance) -> None:
+        """Point the hot FMI functions of an instance's fmpy FMU2Slave / FMU3Slave at
+        this function, with the same prototypes (both masters call through `_functions`)."""
+        fmu = instance.fmu
+        for name in HOT[instance.version]:
+            real = fmu._functions[name]
+            null = ctypes.CFUNCTYPE(real.restype, *real.argtypes)(self.address)
+            null.argnames = real.argnames  # type: ignore[attr-defined]  # fmpy logs calls with it
+            fmu._functions[name] = null
+
+
+def median(xs: list[float]) -> float:
+    return statistics.median(xs)
+
+
+def spread(xs: list[float], scale: float = 1e3, digits: int = 1) -> str:
+    return f"{median(xs) * scale:.{digits}f} ({min(xs) * scale:.{digits}f}–{max(xs) * scale:.{digits}f})"
+
+
+class Flight:
+    """A pair instantiated for `master` and its loop, ready to run in pieces;
+    with `stand_in`, on FMUs whose hot functions return at once."""
+
+    def __init__(
+        self, setup: Setup, step: float, stop: float, order: int, master: Master, stand_in: ReturnsAtOnce | None = None
+    ):
+        self.intermediate = intermediate_inputs(setup, order, master)
+        self._pair = instance_pair(setup, Interface.CO_SIMULATION, False, self.intermediate)
+        self.ctrl, self.plant = self._pair.__enter__()
+        if stand_in is not None:
+            stand_in.stand_in_for(self.ctrl)
+            stand_in.stand_in_for(self.plant)
+        self.loop = CsLoop(
+            self.ctrl, self.plant, setup, CsExperiment(0.0, stop, step, 0.01, order, master),
+            intermediate=self.intermediate,
+        )
+
+    def close(self) -> None:
+        self._pair.__exit__(None, None, None)
+
+
+def loop_time(setup: Setup, step: float, stop: float, order: int, master: Master) -> tuple[float, float]:
+    """One run of the loop on a fresh pair: (wall time of the stepping, final p_z)."""
+    f = Flight(setup, step, stop, order, master)
+    try:
+        t0 = time.perf_counter()
+        f.loop.run(f.loop.grid.n_steps)
+        names, data = f.loop.finish()
+        return time.perf_counter() - t0, float(data[-1, names.index("p_z")])
+    finally:
+        f.close()
+
+
+def floor_time(step: float, stop: float, order: int) -> tuple[float, float]:
+    out = subprocess.run(
+        [str(FLOOR), "--version", "2", "--step", str(step), "--stop", str(stop), "--order", str(order)],
+        check=True, capture_output=True, text=True,
+    ).stdout.split()
+    return float(out[1]) / 1e3, float(out[3])
+
+
+def bench_floor(runs: int, stop: float) -> None:
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "benches", "--example", "cosim_floor"], check=True,
+                   cwd=ROOT)
+    setup = prepare(*FMI2)
+    print(f"## heli-cosim's loop against the FMUs alone: FMI 2.0 pair, {stop:g} s at 1 ms, recorded every 10 ms "
+          f"(median of {runs}, alternating; ms)\n")
+    print("| inputs | native loop | fmpy loop | floor: the FMUs alone, same calls | native / floor | fmpy / floor |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    for order in (0, 1):
+        times: dict[str, list[float]] = {"native": [], "fmpy": [], "floor": []}
+        finals: set[float] = set()
+        for _ in range(runs):
+            for key in times:
+                if key == "floor":
+                    wall, p_z = floor_time(0.001, stop, order)
+                else:
+                    wall, p_z = loop_time(setup, 0.001, stop, order, Master(key))
+                times[key].append(wall)
+                finals.add(round(p_z, 6))
+        label = "held" if order == 0 else "input derivatives 1"
+        n, f, fl = (median(times[k]) for k in ("native", "fmpy", "floor"))
+        print(f"| {label} | {spread(times['native'])} | {spread(times['fmpy'])} | {spread(times['floor'])} "
+              f"| **{n / fl:.2f}** | {f / fl:.2f} |")
+        assert len(finals) == 1, f"the three loops end apart: p_z {sorted(finals)}"
+    print()
+
+
+def interleaved(flights: list[Flight]) -> tuple[list[float], list[float]]:
+    """Both loops in alternating slices of SLICE steps; (totals, per slice pair: time[0] / time[1])."""
+    totals, ratios, i = [0.0, 0.0], [], 0
+    while not flights[0].loop.done:
+        took = [0.0, 0.0]
+        for j in (i % 2, 1 - i % 2):  # alternate which goes first
+            t0 = time.perf_counter()
+            flights[j].loop.run(SLICE)
+            took[j] = time.perf_counter() - t0
+        totals = [totals[0] + took[0], totals[1] + took[1]]
+        ratios.append(took[0] / took[1])
+        i += 1
+    return totals, ratios
+
+
+def bench_intermediate(runs: int, stop: float) -> None:
+    setup = prepare(*FMI3)
+    order = input_derivative_order(setup)
+    print(f"## FMI 3.0 pair at 10 ms, {stop:g} s: the intermediate update (input extrapolation {order}) against the "
+          f"inputs held, interleaved in slices of {SLICE} steps ({runs} runs; ms per run)\n")
+    print("| master | intermediate update | held | ratio of totals | slice pairs: median (quartiles) |")
+    print("| --- | --- | --- | --- | --- |")
+    for master in Master:
+        totals: list[list[float]] = [[], []]
+        ratios: list[float] = []
+        for _ in range(runs):
+            flights = [Flight(setup, 0.01, stop, o, master) for o in (order, 0)]
+            try:
+                t, r = interleaved(flights)
+            finally:
+                for f in flights:
+                    f.close()
+            totals[0].append(t[0])
+            totals[1].append(t[1])
+            ratios += r
+        q = statistics.quantiles(ratios, n=4) if len(ratios) > 1 else [ratios[0]] * 3
+        print(f"| {master.value} | {spread(totals[0])} | {spread(totals[1])} "
+              f"| **{sum(totals[0]) / sum(totals[1]):.2f}** | {median(ratios):.2f} ({q[0]:.2f}–{q[2]:.2f}) |")
+    print()
+
+
+def bench_share(runs: int, stop: float) -> None:
+    if platform.machine() not in ("x86_64", "AMD64"):
+        print(f"share: no stand-in function for {platform.machine()}\n")
+        return
+    try:
+        null = ReturnsAtOnce()
+    except (OSError, ValueError) as e:  # e.g. a system that forbids executable mappings
+        print(f"share: no executable page for the stand-in function ({e})\n")
+        return
+    setup = prepare(*FMI2)
+    print(f"## The FMUs' share of the loop: FMI 2.0 pair, {stop:g} s at 1 ms, against the same loop on FMUs that "
+          f"return at once, interleaved ({runs} runs; µs per step)\n")
+    print("| master | inputs | loop | master alone | inside the FMUs | the FMUs' share | loop / FMUs |")
+    print("| --- | --- | --- | --- | --- | --- | --- |")
+    steps = round(stop / 0.001)
+    for master in Master:
+        for order in (0, 1):
+            real_total = null_total = 0.0
+            for _ in range(runs):
+                flights = [Flight(setup, 0.001, stop, order, master, stand_in) for stand_in in (None, null)]
+                try:
+                    (real, stand_in), _ = interleaved(flights)
+                finally:
+                    for f in flights:
+                        f.close()
+                real_total, null_total = real_total + real, null_total + stand_in
+            per = 1e6 / (steps * runs)
+            inside = real_total - null_total
+            label = "held" if order == 0 else "input derivatives 1"
+            print(f"| {master.value} | {label} | {real_total * per:.2f} | {null_total * per:.2f} | {inside * per:.2f} "
+                  f"| {100 * inside / real_total:.1f} % | {real_total / inside:.2f} |")
+    print()
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("what", nargs="?", default="all", choices=["floor", "intermediate", "share", "all"])
+    ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--stop-time", type=float, default=60.0)
+    ap.add_argument("--quick", action="store_true", help="one short run of each, so that the harness never rots")
+    a = ap.parse_args()
+    if a.quick:
+        a.runs, a.stop_time = 1, 2.0
+    benches: dict[str, Any] = {"floor": bench_floor, "intermediate": bench_intermediate, "share": bench_share}
+    for name, bench in benches.items():
+        if a.what in (name, "all"):
+            bench(a.runs, a.stop_time)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,221 @@
+//! The floor under heli-cosim's Co-Simulation loop: the FMUs alone, making
+//! the FMI calls that loop makes, from a native master that records nothing.
+//! Per step: on a step the loop records (every `--every` steps) every output
+//! of the plant read, its connected ones set on the controller, every output
+//! of the controller read, its connected ones set on the plant; between
+//! records the connected outputs only; with `--order 1` the plant's output
+//! derivatives of the measurement read and set as the controller's input
+//! derivatives (FMI 2.0), or (FMI 3.0, `--order 1`) read, and the
+//! controller's intermediate-update callbacks answered by setting its inputs
+//! to their values at the communication point (the same set calls, without
+//! the extrapolation); then doStep of the controller and of the plant. The
+//! initialisation is the loop's too (one exchange in initialization mode).
+//!
+//! `benches/cosim_loop.py` runs it beside heli-cosim's loop in one sitting:
+//!
+//! ```sh
+//! cargo build --release -p benches --example cosim_floor
+//! target/release/examples/cosim_floor [--version 2|3] [--step 0.001] [--stop 60] [--order 0|1] [--every 10] \\
+//!     [--runs 1]
+//! ```
+//!
+//! Prints one line per run: `floor_ms <wall time of the stepping> p_z <final p_z>`.
+
+use std::sync::Arc;
+use std::time::Instant;
+
+use benches::{controller_path, plant_path, Version};
+use fmi_master::model_description::variables;
+use fmi_master::raw::{RawFmu, RawInstance, CS, OK};
+use fmi_master::recorder::Recorder;
+
+/// The names of the variables of `causality` in the FMU's model description, in XML order.
+fn names(fmu: &RawFmu, causality: &str) -> Vec<String> {
+    variables(&fmu.xml)
+        .into_iter()
+        .filter(|v| v.causality == causality)
+        .map(|v| v.name)
+        .collect()
+}
+
+/// Panics unless the call returned OK.
+fn ok(status: fmi_master::raw::Status, what: &str) {
+    assert_eq!(status, OK, "{what}");
+}
+
+/// One direction of the exchange, as heli-cosim connects by name.
+struct Link {
+    outputs: Vec<u32>,
+    connected_at: Vec<usize>,
+    connected: Vec<u32>,
+    inputs: Vec<u32>,
+    all: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl Link {
+    fn new(
+        source: &RawFmu,
+        source_outputs: &[String],
+        target: &RawFmu,
+        target_inputs: &[String],
+    ) -> Link {
+        let mut connected_at = Vec::new();
+        let mut inputs = Vec::new();
+        for name in target_inputs {
+            if let Some(i) = source_outputs.iter().position(|o| o == name) {
+                connected_at.push(i);
+                inputs.push(target.vr(name));
+            }
+        }
+        let outputs: Vec<u32> = source_outputs.iter().map(|n| source.vr(n)).collect();
+        let connected = connected_at.iter().map(|&i| outputs[i]).collect();
+        Link {
+            all: vec![0.0; outputs.len()],
+            values: vec![0.0; inputs.len()],
+            outputs,
+            connected_at,
+            connected,
+            inputs,
+        }
+    }
+
+    fn exchange(&mut self, source: &RawInstance<'_>, target: &RawInstance<'_>) {
+        ok(
+            source.get_real_raw(Some(&self.outputs), self.outputs.len(), Some(&mut self.all)),
+            "get",
+        );
+        for (v, &i) in self.values.iter_mut().zip(&self.connected_at) {
+            *v = self.all[i];
+        }
+        ok(
+            target.set_real_raw(Some(&self.inputs), self.inputs.len(), Some(&self.values)),
+            "set",
+        );
+    }
+
+    fn propagate(&mut self, source: &RawInstance<'_>, target: &RawInstance<'_>) {
+        ok(
+            source.get_real_raw(
+                Some(&self.connected),
+                self.connected.len(),
+                Some(&mut self.values),
+            ),
+            "get",
+        );
+        ok(
+            target.set_real_raw(Some(&self.inputs), self.inputs.len(), Some(&self.values)),
+            "set",
+        );
+    }
+}
+
+fn arg(args: &[String], name: &str, default: &str) -> String {
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1))
+        .cloned()
+        .unwrap_or_else(|| default.to_owned())
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let version = match arg(&args, "--version", "2").as_str() {
+        "3" => Version::Fmi3,
+        _ => Version::Fmi2,
+    };
+    let step: f64 = arg(&args, "--step", "0.001").parse().expect("--step");
+    let stop: f64 = arg(&args, "--stop", "60").parse().expect("--stop");
+    let order: usize = arg(&args, "--order", "0").parse().expect("--order");
+    let every: u64 = arg(&args, "--every", "10").parse().expect("--every");
+    let runs: usize = arg(&args, "--runs", "1").parse().expect("--runs");
+    assert!(order <= 1, "order 0 or 1");
+    let intermediate = order == 1 && version == Version::Fmi3;
+
+    let load = |path: &std::path::Path| {
+        RawFmu::load_version(path, version)
+            .expect("the FMU library loads (cargo run --release -p build-fmu)")
+    };
+    let (ctl_fmu, plant_fmu) = (load(&controller_path()), load(&plant_path()));
+    let (c_out, c_in) = (names(&ctl_fmu, "output"), names(&ctl_fmu, "input"));
+    let (p_out, p_in) = (names(&plant_fmu, "output"), names(&plant_fmu, "input"));
+    let n = (stop / step).round() as u64;
+    for _ in 0..runs {
+        let mut to_ctl = Link::new(&plant_fmu, &p_out, &ctl_fmu, &c_in);
+        let mut to_plant = Link::new(&ctl_fmu, &c_out, &plant_fmu, &p_in);
+        let measured = to_ctl.connected.clone();
+        let orders = vec![1; measured.len()];
+        let mut rates = vec![0.0; measured.len()];
+        let required = to_ctl.inputs.clone();
+        let ctl = if intermediate {
+            let rec = Arc::new(Recorder::default());
+            ctl_fmu
+                .instantiate_intermediate(c"controller", Some(&required), required.len(), &rec)
+                .expect("the controller instantiates")
+        } else {
+            ctl_fmu.instantiate("controller", CS)
+        };
+        let plant = plant_fmu.instantiate("plant", CS);
+        for inst in [&ctl, &plant] {
+            ok(
+                inst.setup_experiment(None, 0.0, Some(n as f64 * step)),
+                "setup",
+            );
+            ok(
+                inst.enter_initialization_mode(),
+                "enter initialization mode",
+            );
+        }
+        to_ctl.exchange(&plant, &ctl);
+        to_plant.exchange(&ctl, &plant);
+        ok(ctl.exit_initialization_mode(), "exit initialization mode");
+        ok(plant.exit_initialization_mode(), "exit initialization mode");
+        let start = Instant::now();
+        for k in 0..n {
+            let t = k as f64 * step;
+            if k % every == 0 {
+                to_ctl.exchange(&plant, &ctl);
+                to_plant.exchange(&ctl, &plant);
+            } else {
+                to_ctl.propagate(&plant, &ctl);
+                to_plant.propagate(&ctl, &plant);
+            }
+            if order == 1 {
+                ok(
+                    plant.get_output_derivatives(&measured, &orders, &mut rates),
+                    "output derivatives",
+                );
+                if !intermediate {
+                    ok(
+                        ctl.set_input_derivatives(&to_ctl.inputs, &orders, &rates),
+                        "input derivatives",
+                    );
+                }
+            }
+            let h = (k + 1) as f64 * step - t;
+            if intermediate {
+                let held = &to_ctl.values;
+                let mut answer = |update: fmi_master::intermediate::IntermediateUpdate,
+                                  inst: &RawInstance<'_>| {
+                    if update.set_requested {
+                        ok(
+                            inst.set_real_raw(Some(&required), required.len(), Some(held)),
+                            "intermediate set",
+                        );
+                    }
+                };
+                ok(ctl.do_step_intermediate(t, h, &mut answer), "doStep");
+            } else {
+                ok(ctl.do_step(t, h), "doStep");
+            }
+            ok(plant.do_step(t, h), "doStep");
+        }
+        let wall = start.elapsed();
+        let mut p_z = [0.0];
+        ok(
+            plant.get_real_raw(Some(&[plant_fmu.vr("p_z")]), 1, Some(&mut p_z)),
+            "get p_z",
+        );
+        println!("floor_ms {:.3} p_z {:.6}", wall.as_secs_f64() * 1e3, p_z[0]);
+    }
+}
