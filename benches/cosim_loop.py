@@ -11,12 +11,16 @@ either master, against the FMUs alone, in one sitting:
                 same pair held, both loops flown side by side in one process in
                 alternating slices of 250 steps (so both see the same drift of
                 the machine): the ratio of their totals, by master.
+- me:           Model Exchange (scipy's RK45 at rtol = atol = 1e-8, the same 60 s):
+                the right-hand side by either master (one native call an
+                evaluation against the fmpy master's ten ctypes calls), its time
+                per evaluation and the whole run, alternating.
 - share:        the time inside the FMUs: the loop beside the same loop on FMUs
                 whose hot functions return at once (x86-64 `xor eax, eax; ret`:
                 the master's own work is all that is left), interleaved the same
                 way; the FMUs' share of the loop, by master.
 
-    .venv/bin/python benches/cosim_loop.py [floor|intermediate|share|all] [--runs 5] [--stop-time 60] [--quick]
+    .venv/bin/python benches/cosim_loop.py [floor|intermediate|me|share|all] [--runs 5] [--stop-time 60] [--quick]
 """
 
 from __future__ import annotations
@@ -187,6 +191,51 @@ def bench_intermediate(runs: int, stop: float) -> None:
     print()
 
 
+def bench_me(runs: int, stop: float) -> None:
+    from heli_cosim import modelexchange
+
+    setup = prepare(*FMI2)
+    rhs = modelexchange.Loop.rhs
+    spent = [0.0]
+
+    def timed(self: modelexchange.Loop, t: float, x: Any) -> Any:
+        t0 = time.perf_counter()
+        try:
+            return rhs(self, t, x)
+        finally:
+            spent[0] += time.perf_counter() - t0
+
+    modelexchange.run_model_exchange(FMI2[0], FMI2[1], 0.1, 0.01, setup=setup)  # scipy imported, caches warm
+    modelexchange.Loop.rhs = timed  # type: ignore[method-assign]
+    walls: dict[Master, list[float]] = {m: [] for m in Master}
+    in_rhs: dict[Master, list[float]] = {m: [] for m in Master}
+    n_rhs = 0
+    try:
+        for _ in range(runs):
+            for master in Master:
+                spent[0] = 0.0
+                stats: dict[str, Any] = {}
+                t0 = time.perf_counter()
+                modelexchange.run_model_exchange(
+                    FMI2[0], FMI2[1], stop, 0.01, rtol=1e-8, atol=1e-8, setup=setup, stats=stats, master=master
+                )
+                walls[master].append(time.perf_counter() - t0)
+                in_rhs[master].append(spent[0])
+                n_rhs = stats["rhs_evaluations"]
+    finally:
+        modelexchange.Loop.rhs = rhs  # type: ignore[method-assign]
+    print(f"## Model Exchange, FMI 2.0 pair, {stop:g} s, RK45 rtol = atol = 1e-8: {n_rhs} right-hand sides "
+          f"(median of {runs}, alternating)\n")
+    print("| master | whole run, s | in the right-hand side, s | µs an evaluation |")
+    print("| --- | --- | --- | --- |")
+    for master in Master:
+        print(f"| {master.value} | {spread(walls[master], 1, 3)} | {spread(in_rhs[master], 1, 3)} "
+              f"| {median(in_rhs[master]) / n_rhs * 1e6:.2f} |")
+    fmpy, native = (median(in_rhs[m]) for m in (Master.FMPY, Master.NATIVE))
+    print(f"\nright-hand side fmpy / native: {fmpy / native:.1f}; whole run: "
+          f"{median(walls[Master.FMPY]) / median(walls[Master.NATIVE]):.2f}\n")
+
+
 def bench_share(runs: int, stop: float) -> None:
     if platform.machine() not in ("x86_64", "AMD64"):
         print(f"share: no stand-in function for {platform.machine()}\n")
@@ -223,14 +272,16 @@ def bench_share(runs: int, stop: float) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("what", nargs="?", default="all", choices=["floor", "intermediate", "share", "all"])
+    ap.add_argument("what", nargs="?", default="all", choices=["floor", "intermediate", "me", "share", "all"])
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--stop-time", type=float, default=60.0)
     ap.add_argument("--quick", action="store_true", help="one short run of each, so that the harness never rots")
     a = ap.parse_args()
     if a.quick:
         a.runs, a.stop_time = 1, 2.0
-    benches: dict[str, Any] = {"floor": bench_floor, "intermediate": bench_intermediate, "share": bench_share}
+    benches: dict[str, Any] = {
+        "floor": bench_floor, "intermediate": bench_intermediate, "me": bench_me, "share": bench_share
+    }
     for name, bench in benches.items():
         if a.what in (name, "all"):
             bench(a.runs, a.stop_time)

@@ -51,6 +51,6 @@ command -v cargo-fuzz >/dev/null || cargo install cargo-fuzz --locked
 done)
 # Benchmarks in quick mode so they never rot (figures, no timing assertions).
 BENCH_QUICK=1 cargo bench -p benches
-.venv/bin/python benches/fmpy_closed_loop.py --runs 1 --stop-time 5
+.venv/bin/python benches/cosim_loop.py --quick
 .venv/bin/python benches/fmpy_trim.py --runs 1
 .venv/bin/python benches/campaign.py --quick
