@@ -115,17 +115,23 @@ def loop_time(setup: Setup, step: float, stop: float, order: int, master: Master
         f.close()
 
 
+def floor(*args: object) -> list[str]:
+    """One run of benches/examples/cosim_floor.rs with `args`; its line, split."""
+    return subprocess.run([str(FLOOR), *map(str, args)], check=True, capture_output=True, text=True).stdout.split()
+
+
 def floor_time(step: float, stop: float, order: int) -> tuple[float, float]:
-    out = subprocess.run(
-        [str(FLOOR), "--version", "2", "--step", str(step), "--stop", str(stop), "--order", str(order)],
-        check=True, capture_output=True, text=True,
-    ).stdout.split()
+    out = floor("--version", 2, "--step", step, "--stop", stop, "--order", order)
     return float(out[1]) / 1e3, float(out[3])
 
 
-def bench_floor(runs: int, stop: float) -> None:
+def build_floor() -> None:
     subprocess.run(["cargo", "build", "--release", "-q", "-p", "benches", "--example", "cosim_floor"], check=True,
                    cwd=ROOT)
+
+
+def bench_floor(runs: int, stop: float) -> None:
+    build_floor()
     setup = prepare(*FMI2)
     print(f"## heli-cosim's loop against the FMUs alone: FMI 2.0 pair, {stop:g} s at 1 ms, recorded every 10 ms "
           f"(median of {runs}, alternating; ms)\n")
@@ -166,6 +172,7 @@ def interleaved(flights: list[Flight]) -> tuple[list[float], list[float]]:
 
 
 def bench_intermediate(runs: int, stop: float) -> None:
+    build_floor()
     setup = prepare(*FMI3)
     order = input_derivative_order(setup)
     print(f"## FMI 3.0 pair at 10 ms, {stop:g} s: the intermediate update (input extrapolation {order}) against the "
@@ -188,6 +195,12 @@ def bench_intermediate(runs: int, stop: float) -> None:
         q = statistics.quantiles(ratios, n=4) if len(ratios) > 1 else [ratios[0]] * 3
         print(f"| {master.value} | {spread(totals[0])} | {spread(totals[1])} "
               f"| **{sum(totals[0]) / sum(totals[1]):.2f}** | {median(ratios):.2f} ({q[0]:.2f}–{q[2]:.2f}) |")
+    # the FMUs alone: every callback answered with the inputs of the communication point (the same sets)
+    pairs = [floor("--version", 3, "--step", 0.01, "--stop", stop, "--every", 1, "--order", order,
+                   "--against-order", 0) for _ in range(runs)]
+    alone = [[float(p[1]) / 1e3 for p in pairs], [float(p[5]) / 1e3 for p in pairs]]
+    print(f"| floor: the FMUs alone, the same calls (the callbacks set the inputs held) | {spread(alone[0])} "
+          f"| {spread(alone[1])} | **{sum(alone[0]) / sum(alone[1]):.2f}** | |")
     print()
 
 

@@ -16,15 +16,19 @@
 //! ```sh
 //! cargo build --release -p benches --example cosim_floor
 //! target/release/examples/cosim_floor [--version 2|3] [--step 0.001] [--stop 60] [--order 0|1] [--every 10] \\
-//!     [--runs 1]
+//!     [--runs 1] [--against-order 0|1]
 //! ```
 //!
 //! Prints one line per run: `floor_ms <wall time of the stepping> p_z <final p_z>`.
+//! With `--against-order 0|1`, a second loop of that order flies beside the
+//! first in alternating slices of 250 steps (both see the same drift of the
+//! machine), and the line adds `against_ms <its wall time>`.
 
 use std::sync::Arc;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use benches::{controller_path, plant_path, Version};
+use fmi_master::intermediate::IntermediateUpdate;
 use fmi_master::model_description::variables;
 use fmi_master::raw::{RawFmu, RawInstance, CS, OK};
 use fmi_master::recorder::Recorder;
@@ -118,34 +122,37 @@ fn arg(args: &[String], name: &str, default: &str) -> String {
         .unwrap_or_else(|| default.to_owned())
 }
 
-fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    let version = match arg(&args, "--version", "2").as_str() {
-        "3" => Version::Fmi3,
-        _ => Version::Fmi2,
-    };
-    let step: f64 = arg(&args, "--step", "0.001").parse().expect("--step");
-    let stop: f64 = arg(&args, "--stop", "60").parse().expect("--stop");
-    let order: usize = arg(&args, "--order", "0").parse().expect("--order");
-    let every: u64 = arg(&args, "--every", "10").parse().expect("--every");
-    let runs: usize = arg(&args, "--runs", "1").parse().expect("--runs");
-    assert!(order <= 1, "order 0 or 1");
-    let intermediate = order == 1 && version == Version::Fmi3;
+/// The two FMUs' libraries and the loop's settings.
+struct Setup {
+    ctl_fmu: RawFmu,
+    plant_fmu: RawFmu,
+    names: [Vec<String>; 4],
+    step: f64,
+    n: u64,
+    every: u64,
+}
 
-    let load = |path: &std::path::Path| {
-        RawFmu::load_version(path, version)
-            .expect("the FMU library loads (cargo run --release -p build-fmu)")
-    };
-    let (ctl_fmu, plant_fmu) = (load(&controller_path()), load(&plant_path()));
-    let (c_out, c_in) = (names(&ctl_fmu, "output"), names(&ctl_fmu, "input"));
-    let (p_out, p_in) = (names(&plant_fmu, "output"), names(&plant_fmu, "input"));
-    let n = (stop / step).round() as u64;
-    for _ in 0..runs {
-        let mut to_ctl = Link::new(&plant_fmu, &p_out, &ctl_fmu, &c_in);
-        let mut to_plant = Link::new(&ctl_fmu, &c_out, &plant_fmu, &p_in);
-        let measured = to_ctl.connected.clone();
-        let orders = vec![1; measured.len()];
-        let mut rates = vec![0.0; measured.len()];
+/// One pair instantiated, initialised and stepped as heli-cosim's loop steps it.
+struct Floor<'a> {
+    setup: &'a Setup,
+    ctl: RawInstance<'a>,
+    plant: RawInstance<'a>,
+    to_ctl: Link,
+    to_plant: Link,
+    order: usize,
+    intermediate: bool,
+    orders: Vec<i32>,
+    rates: Vec<f64>,
+    k: u64,
+}
+
+impl<'a> Floor<'a> {
+    fn new(setup: &'a Setup, order: usize) -> Floor<'a> {
+        let [c_out, c_in, p_out, p_in] = &setup.names;
+        let (ctl_fmu, plant_fmu) = (&setup.ctl_fmu, &setup.plant_fmu);
+        let intermediate = order == 1 && ctl_fmu.version_of_abi() == Version::Fmi3;
+        let mut to_ctl = Link::new(plant_fmu, p_out, ctl_fmu, c_in);
+        let mut to_plant = Link::new(ctl_fmu, c_out, plant_fmu, p_in);
         let required = to_ctl.inputs.clone();
         let ctl = if intermediate {
             let rec = Arc::new(Recorder::default());
@@ -157,10 +164,8 @@ fn main() {
         };
         let plant = plant_fmu.instantiate("plant", CS);
         for inst in [&ctl, &plant] {
-            ok(
-                inst.setup_experiment(None, 0.0, Some(n as f64 * step)),
-                "setup",
-            );
+            let stop = setup.n as f64 * setup.step;
+            ok(inst.setup_experiment(None, 0.0, Some(stop)), "setup");
             ok(
                 inst.enter_initialization_mode(),
                 "enter initialization mode",
@@ -170,38 +175,58 @@ fn main() {
         to_plant.exchange(&ctl, &plant);
         ok(ctl.exit_initialization_mode(), "exit initialization mode");
         ok(plant.exit_initialization_mode(), "exit initialization mode");
+        let n = to_ctl.connected.len();
+        Floor {
+            setup,
+            ctl,
+            plant,
+            to_ctl,
+            to_plant,
+            order,
+            intermediate,
+            orders: vec![1; n],
+            rates: vec![0.0; n],
+            k: 0,
+        }
+    }
+
+    /// Up to `steps` steps; their wall time.
+    fn steps(&mut self, steps: u64) -> Duration {
+        let (step, every) = (self.setup.step, self.setup.every);
+        let end = (self.k + steps).min(self.setup.n);
         let start = Instant::now();
-        for k in 0..n {
+        for k in self.k..end {
             let t = k as f64 * step;
+            let (ctl, plant) = (&self.ctl, &self.plant);
             if k % every == 0 {
-                to_ctl.exchange(&plant, &ctl);
-                to_plant.exchange(&ctl, &plant);
+                self.to_ctl.exchange(plant, ctl);
+                self.to_plant.exchange(ctl, plant);
             } else {
-                to_ctl.propagate(&plant, &ctl);
-                to_plant.propagate(&ctl, &plant);
+                self.to_ctl.propagate(plant, ctl);
+                self.to_plant.propagate(ctl, plant);
             }
-            if order == 1 {
+            if self.order == 1 {
+                let measured = &self.to_ctl.connected;
+                let rates = &mut self.rates;
                 ok(
-                    plant.get_output_derivatives(&measured, &orders, &mut rates),
-                    "output derivatives",
+                    plant.get_output_derivatives(measured, &self.orders, rates),
+                    "derivatives",
                 );
-                if !intermediate {
+                if !self.intermediate {
+                    let inputs = &self.to_ctl.inputs;
                     ok(
-                        ctl.set_input_derivatives(&to_ctl.inputs, &orders, &rates),
-                        "input derivatives",
+                        ctl.set_input_derivatives(inputs, &self.orders, rates),
+                        "derivatives",
                     );
                 }
             }
             let h = (k + 1) as f64 * step - t;
-            if intermediate {
-                let held = &to_ctl.values;
-                let mut answer = |update: fmi_master::intermediate::IntermediateUpdate,
-                                  inst: &RawInstance<'_>| {
+            if self.intermediate {
+                let (required, held) = (&self.to_ctl.inputs, &self.to_ctl.values);
+                let mut answer = |update: IntermediateUpdate, inst: &RawInstance<'_>| {
                     if update.set_requested {
-                        ok(
-                            inst.set_real_raw(Some(&required), required.len(), Some(held)),
-                            "intermediate set",
-                        );
+                        let set = inst.set_real_raw(Some(required), required.len(), Some(held));
+                        ok(set, "intermediate set");
                     }
                 };
                 ok(ctl.do_step_intermediate(t, h, &mut answer), "doStep");
@@ -210,12 +235,94 @@ fn main() {
             }
             ok(plant.do_step(t, h), "doStep");
         }
-        let wall = start.elapsed();
+        self.k = end;
+        start.elapsed()
+    }
+
+    fn p_z(&self) -> f64 {
         let mut p_z = [0.0];
+        let vr = [self.setup.plant_fmu.vr("p_z")];
         ok(
-            plant.get_real_raw(Some(&[plant_fmu.vr("p_z")]), 1, Some(&mut p_z)),
+            self.plant.get_real_raw(Some(&vr), 1, Some(&mut p_z)),
             "get p_z",
         );
-        println!("floor_ms {:.3} p_z {:.6}", wall.as_secs_f64() * 1e3, p_z[0]);
+        p_z[0]
+    }
+}
+
+const SLICE: u64 = 250;
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let version = match arg(&args, "--version", "2").as_str() {
+        "3" => Version::Fmi3,
+        _ => Version::Fmi2,
+    };
+    let step: f64 = arg(&args, "--step", "0.001").parse().expect("--step");
+    let stop: f64 = arg(&args, "--stop", "60").parse().expect("--stop");
+    let order: usize = arg(&args, "--order", "0").parse().expect("--order");
+    let against: Option<usize> = args.iter().any(|a| a == "--against-order").then(|| {
+        arg(&args, "--against-order", "0")
+            .parse()
+            .expect("--against-order")
+    });
+    let every: u64 = arg(&args, "--every", "10").parse().expect("--every");
+    let runs: usize = arg(&args, "--runs", "1").parse().expect("--runs");
+    assert!(order <= 1 && against.unwrap_or(0) <= 1, "orders 0 or 1");
+
+    let load = |path: &std::path::Path| {
+        RawFmu::load_version(path, version)
+            .expect("the FMU library loads (cargo run --release -p build-fmu)")
+    };
+    let (ctl_fmu, plant_fmu) = (load(&controller_path()), load(&plant_path()));
+    let names = [
+        names(&ctl_fmu, "output"),
+        names(&ctl_fmu, "input"),
+        names(&plant_fmu, "output"),
+        names(&plant_fmu, "input"),
+    ];
+    let n = (stop / step).round() as u64;
+    let setup = Setup {
+        ctl_fmu,
+        plant_fmu,
+        names,
+        step,
+        n,
+        every,
+    };
+    for _ in 0..runs {
+        let mut first = Floor::new(&setup, order);
+        match against {
+            None => {
+                let wall = first.steps(n);
+                println!(
+                    "floor_ms {:.3} p_z {:.6}",
+                    wall.as_secs_f64() * 1e3,
+                    first.p_z()
+                );
+            }
+            Some(other) => {
+                let mut second = Floor::new(&setup, other);
+                let (mut a, mut b) = (Duration::ZERO, Duration::ZERO);
+                for i in 0.. {
+                    if first.k >= n {
+                        break;
+                    }
+                    if i % 2 == 0 {
+                        a += first.steps(SLICE);
+                        b += second.steps(SLICE);
+                    } else {
+                        b += second.steps(SLICE);
+                        a += first.steps(SLICE);
+                    }
+                }
+                println!(
+                    "floor_ms {:.3} p_z {:.6} against_ms {:.3}",
+                    a.as_secs_f64() * 1e3,
+                    first.p_z(),
+                    b.as_secs_f64() * 1e3
+                );
+            }
+        }
     }
 }
