@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .connections import Side
-from .coupling import Coupling, CouplingPlan, input_derivative_call
+from .coupling import CONTROLLER, Coupling, CouplingPlan, input_derivative_call
 from .errors import RunnerError
 from .fmi import FmiVersion, FmuInstance, Interface
 from .instances import instance_pair
@@ -210,20 +210,21 @@ class FmpySteps:
     ):
         self.instances, self.coupling, self.grid, self.rec = instances, coupling, grid, rec
         self.hand_over: list[Callable[[float], None]] = []
-        self.intermediate: IntermediateInputs | None = None
+        #: each instance's answerer of its intermediate-update callback, if it has one
+        self.answerers: list[IntermediateInputs | None] = [None, None]
         for transfer in coupling.plan.transfers:
             if transfer.intermediate:
-                if not isinstance(intermediate, IntermediateInputs):
+                target = instances[transfer.target]
+                if transfer.target != CONTROLLER or not isinstance(intermediate, IntermediateInputs):
                     raise RunnerError(
                         f"input extrapolation of order {transfer.order}: for the fmpy master the FMI 3.0 "
-                        f"{instances[transfer.target].role} must be instantiated with the Python "
-                        "intermediate-update callback (cosim.intermediate_inputs)"
+                        f"{target.role} must be instantiated with the Python intermediate-update callback "
+                        "(cosim.intermediate_inputs)"
                     )
                 intermediate.bind(
-                    transfer.order, coupling.inputs(transfer.target), instances[transfer.target],
-                    instances[transfer.source],
+                    transfer.order, coupling.inputs(transfer.target), target, instances[transfer.source]
                 )
-                self.intermediate = intermediate
+                self.answerers[transfer.target] = intermediate
                 self.hand_over.append(intermediate.start_step)
             else:
                 self.hand_over.append(_at_any_time(input_derivative_call(transfer, instances)))
@@ -231,10 +232,12 @@ class FmpySteps:
         self.t = grid.start
 
     def run(self, k_end: int) -> None:
-        """Steps up to `k_end`: exchange (every output on recorded steps), record, hand over, doStep both."""
-        ctrl, plant = self.instances
+        """Steps up to `k_end`: exchange (every output on recorded steps), record,
+        hand over, doStep the controller, then the plant (each answerer's errors
+        raised after its instance's step)."""
+        stepping = list(zip(self.instances, self.answerers))
         rec, exchange, propagate = self.rec, self.coupling.exchange, self.coupling.propagate
-        hand_over, intermediate = self.hand_over, self.intermediate
+        hand_over = self.hand_over
         every, t0, h = self.grid.every, self.grid.start, self.grid.step
         k, t = self.k, self.t
         try:
@@ -248,10 +251,10 @@ class FmpySteps:
                 for call in hand_over:
                     call(t)
                 dt = (t0 + (k + 1) * h) - t
-                ctrl.do_step(t, dt)
-                if intermediate is not None:
-                    intermediate.check()
-                plant.do_step(t, dt)
+                for instance, answerer in stepping:
+                    instance.do_step(t, dt)
+                    if answerer is not None:
+                        answerer.check()
             k = k_end
         finally:
             # on an error: the step that failed, for the message
