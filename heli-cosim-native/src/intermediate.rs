@@ -10,9 +10,16 @@
 
 use std::cell::Cell;
 use std::ffi::c_void;
+use std::panic::AssertUnwindSafe;
 
 use crate::extrapolation::Extrapolation;
 use crate::fmu::{CallFailed, Fmu};
+
+/// What a panic in the answer reports (a defect here, not the FMU's).
+const PANICKED: CallFailed = CallFailed {
+    function: "heli_cosim_native's intermediate-update answer (it panicked)",
+    status: 4,
+};
 
 /// What answers one instance's callbacks: the inputs it sets (the
 /// requiredIntermediateVariables) and their extrapolation.
@@ -86,9 +93,17 @@ pub unsafe extern "C" fn intermediate_update(
     let Some((answerer, fmu)) = ANSWERING.with(Cell::take) else {
         return;
     };
-    // SAFETY: both pointers were registered by `Answerer::during`, which is
-    // still running (the FMU calls back from inside the doStep it wraps) and
-    // holds both borrowed; the slot was taken, so no second `&mut` exists.
-    unsafe { (*answerer).answer(&*fmu, time) };
+    // A panic must not unwind into the FMU's C frames (it would abort the
+    // process): it becomes the step's error.
+    let answered = std::panic::catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: both pointers were registered by `Answerer::during`, which is
+        // still running (the FMU calls back from inside the doStep it wraps) and
+        // holds both borrowed; the slot was taken, so no second `&mut` exists.
+        unsafe { (*answerer).answer(&*fmu, time) }
+    }));
+    if answered.is_err() {
+        // SAFETY: as above; the closure that borrowed it has returned.
+        unsafe { (*answerer).error = Some(PANICKED) };
+    }
     ANSWERING.with(|slot| slot.set(Some((answerer, fmu))));
 }

@@ -7,11 +7,12 @@ import numpy as np
 
 
 class Recorder:
-    """Preallocated result table: t, controller outputs, plant outputs."""
+    """Preallocated result table: t, controller outputs, plant outputs; the
+    rows recorded are the table (`result`), the others never read."""
 
     def __init__(self, names: list[str], n_rows: int):
         self.names = names
-        self.data = np.full((n_rows, len(names)), np.nan)
+        self.data = np.empty((n_rows, len(names)))
         self.n = 0
 
     def record(self, t: float, yc: np.ndarray, yp: np.ndarray) -> None:
@@ -23,4 +24,5 @@ class Recorder:
         self.n += 1
 
     def result(self) -> tuple[list[str], np.ndarray]:
-        return self.names, self.data[: self.n].copy()
+        """The names and the rows recorded (the table itself once every row is: a run's recorder is its own)."""
+        return self.names, self.data if self.n == len(self.data) else self.data[: self.n].copy()
