@@ -15,12 +15,19 @@ either master, against the FMUs alone, in one sitting:
                 the right-hand side by either master (one native call an
                 evaluation against the fmpy master's ten ctypes calls), its time
                 per evaluation and the whole run, alternating.
+- process:      the default experiment as whole processes, alternating run by run
+                (from start to exit): heli-cosim by either master (--quiet
+                --no-plots: it still writes the CSV, the summary and
+                report.html), and libcosim (libcosimpy, in .venv) flying
+                dist/HeliClosedLoop.ssp. MasterSim and OMSimulator are not
+                installed here.
 - share:        the time inside the FMUs: the loop beside the same loop on FMUs
                 whose hot functions return at once (x86-64 `xor eax, eax; ret`:
                 the master's own work is all that is left), interleaved the same
                 way; the FMUs' share of the loop, by master.
 
-    .venv/bin/python benches/cosim_loop.py [floor|intermediate|me|share|all] [--runs 5] [--stop-time 60] [--quick]
+    .venv/bin/python benches/cosim_loop.py [floor|intermediate|me|process|share|all] [--runs 5] [--stop-time 60]
+        [--quick]
 """
 
 from __future__ import annotations
@@ -31,6 +38,8 @@ import mmap
 import platform
 import statistics
 import subprocess
+import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -52,6 +61,13 @@ HOT = {
     FmiVersion.FMI3: ("fmi3GetFloat64", "fmi3SetFloat64", "fmi3DoStep", "fmi3GetOutputDerivatives"),
 }
 SLICE = 250  # steps
+LIBCOSIM = """
+from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+log_output_level(CosimLogLevel.ERROR)
+ex = CosimExecution.from_ssp_file({ssp!r}, step_size=1_000_000)
+assert ex.simulate_until({stop} * 10**9)
+"""
 
 
 class ReturnsAtOnce:
@@ -249,6 +265,31 @@ def bench_me(runs: int, stop: float) -> None:
           f"{median(walls[Master.FMPY]) / median(walls[Master.NATIVE]):.2f}\n")
 
 
+def bench_process(runs: int, stop: float) -> None:
+    bin_dir = Path(sys.executable).parent
+    with tempfile.TemporaryDirectory() as out:
+        cosim = [str(bin_dir / "heli-cosim"), "--stop-time", str(stop), "--quiet", "--no-plots", "--out", out]
+        commands = {
+            "heli-cosim (native master)": cosim,
+            "heli-cosim --master fmpy": cosim + ["--master", "fmpy"],
+            "libcosim (SSP, libcosimpy)": [
+                sys.executable, "-c", LIBCOSIM.format(ssp=str(ROOT / "dist/HeliClosedLoop.ssp"), stop=stop)
+            ],
+        }
+        walls: dict[str, list[float]] = {k: [] for k in commands}
+        for _ in range(runs):
+            for name, command in commands.items():
+                t0 = time.perf_counter()
+                subprocess.run(command, check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
+                walls[name].append(time.perf_counter() - t0)
+    print(f"## The default experiment, {stop:g} s at 1 ms, as a whole process (median of {runs}, alternating; s)\n")
+    print("| master | whole process |")
+    print("| --- | --- |")
+    for name, w in walls.items():
+        print(f"| {name} | {spread(w, 1, 2)} |")
+    print()
+
+
 def bench_share(runs: int, stop: float) -> None:
     if platform.machine() not in ("x86_64", "AMD64"):
         print(f"share: no stand-in function for {platform.machine()}\n")
@@ -285,16 +326,17 @@ def bench_share(runs: int, stop: float) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("what", nargs="?", default="all", choices=["floor", "intermediate", "me", "share", "all"])
+    benches: dict[str, Any] = {
+        "floor": bench_floor, "intermediate": bench_intermediate, "me": bench_me, "process": bench_process,
+        "share": bench_share,
+    }
+    ap.add_argument("what", nargs="?", default="all", choices=[*benches, "all"])
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--stop-time", type=float, default=60.0)
     ap.add_argument("--quick", action="store_true", help="one short run of each, so that the harness never rots")
     a = ap.parse_args()
     if a.quick:
         a.runs, a.stop_time = 1, 2.0
-    benches: dict[str, Any] = {
-        "floor": bench_floor, "intermediate": bench_intermediate, "me": bench_me, "share": bench_share
-    }
     for name, bench in benches.items():
         if a.what in (name, "all"):
             bench(a.runs, a.stop_time)

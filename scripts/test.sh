@@ -52,6 +52,5 @@ done)
 # Benchmarks in quick mode so they never rot (figures, no timing assertions).
 BENCH_QUICK=1 cargo bench -p benches
 .venv/bin/python benches/cosim_loop.py --quick
-.venv/bin/python benches/masters.py --quick
 .venv/bin/python benches/fmpy_trim.py --runs 1
 .venv/bin/python benches/campaign.py --quick
