@@ -178,14 +178,8 @@ impl Fmu {
     /// The derivative of order `orders[i]` of output `vrs[i]` into `values[i]`
     /// (fmi2GetRealOutputDerivatives / fmi3GetOutputDerivatives).
     pub fn get_output_derivatives(&self, vrs: &[u32], orders: &[i32], values: &mut [f64]) -> Call {
-        debug_assert!(vrs.len() == orders.len() && vrs.len() == values.len());
-        let (c, n, v, o, x) = (
-            self.component,
-            vrs.len(),
-            vrs.as_ptr(),
-            orders.as_ptr(),
-            values.as_mut_ptr(),
-        );
+        let (c, v, n, o) = self.with_orders(vrs, orders, values.len());
+        let x = values.as_mut_ptr();
         match self.table {
             Table::Fmi2(f) => call!(
                 "fmi2GetRealOutputDerivatives",
@@ -212,14 +206,8 @@ impl Fmu {
     /// `values[i]` as the derivative of order `orders[i]` of input `vrs[i]`
     /// (fmi2SetRealInputDerivatives; FMI 3.0 has none: the plan never asks).
     pub fn set_input_derivatives(&self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Call {
-        debug_assert!(vrs.len() == orders.len() && vrs.len() == values.len());
-        let (c, n, v, o, x) = (
-            self.component,
-            vrs.len(),
-            vrs.as_ptr(),
-            orders.as_ptr(),
-            values.as_ptr(),
-        );
+        let (c, v, n, o) = self.with_orders(vrs, orders, values.len());
+        let x = values.as_ptr();
         match self.table {
             Table::Fmi2(f) => call!(
                 "fmi2SetRealInputDerivatives",
@@ -235,6 +223,17 @@ impl Fmu {
                 status: MISSING,
             }),
         }
+    }
+
+    /// The component, value references, count and orders of a derivative call.
+    fn with_orders(
+        &self,
+        vrs: &[u32],
+        orders: &[i32],
+        n_values: usize,
+    ) -> (*mut c_void, *const u32, usize, *const i32) {
+        debug_assert!(vrs.len() == orders.len() && vrs.len() == n_values);
+        (self.component, vrs.as_ptr(), vrs.len(), orders.as_ptr())
     }
 
     /// doStep from `t` by `h`, noSetFMUStatePriorToCurrentPoint = true (as fmpy calls it).
