@@ -338,3 +338,39 @@ def test_the_c_level_calls_take_the_buffer_itself():
     assert fmu.calls == [("set", [7, 8], [1, 2], [0.5, -1.5])]
     with pytest.raises(RunnerError, match="FMI 3.0 has no input derivatives"):
         Fmi3Instance(CDerivatives(), "controller").bind_input_derivatives([7], [1], buf[:1])
+
+
+def _fma(x: float, y: float, z: float) -> float:
+    """x y + z rounded once (IEEE's signs for an exact zero)."""
+    from fractions import Fraction
+
+    exact = Fraction(x) * Fraction(y) + Fraction(z)
+    if exact != 0:
+        return float(exact)
+    return x * y + z if x * y == 0 and z == 0 else 0.0
+
+
+def test_numpys_3x3_product_is_the_fused_chain_the_native_master_repeats():
+    """The fmpy master's extrapolation multiplies 3x3 matrices with numpy, which
+    calls OpenBLAS; its kernels accumulate each entry from a zero with fused
+    multiply-adds in the inner index's order, and heli-cosim-native's
+    extrapolation does the same to give the same doubles. Should a BLAS
+    compute otherwise, the two masters' FMI 3.0 runs would part: this says why."""
+    rng = np.random.default_rng(11)
+    cases = [rng.normal(size=(2, 3, 3)) * 10.0 ** rng.uniform(-3, 3) for _ in range(40)]
+    cases += [rng.choice([0.0, -0.0, 1.0, -1.0, 0.5], size=(2, 3, 3)) for _ in range(200)]
+    for a, b in cases:
+        for left in (a, a.T):
+            fused = [[0.0] * 3 for _ in range(3)]
+            for i in range(3):
+                for j in range(3):
+                    acc = 0.0
+                    for k in range(3):
+                        acc = _fma(float(left[i, k]), float(b[k, j]), acc)
+                    fused[i][j] = acc
+            got = left @ b
+            assert np.array_equal(got.view(np.uint64), np.array(fused).view(np.uint64)), (
+                "numpy's 3x3 product is not OpenBLAS's fused chain here: the native master's FMI 3.0 "
+                "extrapolation (heli-cosim-native/src/extrapolation.rs) would differ from the fmpy master's"
+                f"\n{left}\n{b}"
+            )
