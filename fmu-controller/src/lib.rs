@@ -767,9 +767,10 @@ impl Model for ControllerModel {
 
     /// The outputs and state derivatives `unknowns` at the current time,
     /// states and inputs moving along `seed` over `knowns`: the law evaluated
-    /// once in dual numbers (forward-mode automatic differentiation, exact),
-    /// with the filter as the law has it now (before the first step it sits
-    /// on U, so U's inputs reach it).
+    /// once in dual numbers (forward-mode automatic differentiation, exact).
+    /// Along inputs only, with the filter as the law has it now (before the
+    /// first step it sits on U, so U's inputs reach it); along a state, with
+    /// the filter armed where it sits, as setting the states arms it.
     fn directional_derivative(
         &mut self,
         unknowns: &[ValueReference],
@@ -789,15 +790,23 @@ impl Model for ControllerModel {
             |du, vr| inputs::index(vr).map(|i| &mut du[i]),
         )?;
         let along = ControllerState::from_vector(&dx);
-        let law = self.law_along(&self.controller, 0.0, &along, &du)?;
+        let law = if dx.iter().any(|&x| x != 0.0) {
+            let u = inputs_of(&self.inputs);
+            let armed = self.controller.armed(self.time, &u.meas, &u.external);
+            self.law_along(&armed, 0.0, &along, &du)?
+        } else {
+            self.law_along(&self.controller, 0.0, &along, &du)?
+        };
         read_dual_parts(&law, unknowns, out)
     }
 
     /// The outputs' first time derivatives at the current communication
-    /// point: the law's directional derivative along the states' own rate,
-    /// the inputs' derivatives set for the coming step (none: inputs held)
+    /// point: the law's directional derivative along the states' own rate
     /// and time, with the filter as the step will run it (armed where it
-    /// sits).
+    /// sits), plus, with input derivatives set for the coming step, the
+    /// directional derivative over the inputs along them. The second is
+    /// what a master adds itself where it cannot tell the inputs' rates
+    /// (FMI 3.0), so both versions extrapolate alike.
     fn output_derivatives(
         &mut self,
         vrs: &[ValueReference],
@@ -811,13 +820,20 @@ impl Model for ControllerModel {
         let rate = stepping
             .state_rate(self.time, &stepping.state, &u.meas, &u.external)
             .map_err(ModelError::from_display)?;
-        let input_rate = if self.extrapolating {
-            self.input_rates[0]
-        } else {
-            [0.0; inputs::COUNT]
-        };
-        let law = self.law_along(&stepping, 1.0, &rate, &input_rate)?;
-        read_dual_parts(&law, vrs, out)
+        let held = self.law_along(&stepping, 1.0, &rate, &[0.0; inputs::COUNT])?;
+        read_dual_parts(&held, vrs, out)?;
+        if self.extrapolating {
+            let still = ControllerState::default();
+            let inputs_moving =
+                self.law_along(&self.controller, 0.0, &still, &self.input_rates[0])?;
+            let mut along = [0.0; outputs::ROWS.len()];
+            let along = &mut along[..vrs.len()];
+            read_dual_parts(&inputs_moving, vrs, along)?;
+            for (o, d) in out.iter_mut().zip(along.iter()) {
+                *o += d;
+            }
+        }
+        Ok(())
     }
 
     #[inline(always)]

@@ -194,7 +194,11 @@ def test_directional_derivatives_are_declared_as_the_model_description_says(plan
     with OperatingPoint(plant_fmu, "plant") as plant:
         assert plant.provides_directional_derivative
     with OperatingPoint(controller_fmu, "controller") as ctrl:
-        assert not ctrl.provides_directional_derivative
+        assert ctrl.provides_directional_derivative
+        dx = ctrl.directional_derivative(["der(filter_x1_x)"], ["filter_x2_x"], [1.0])
+        assert dx.tolist() == [1.0]  # der(x1) = x2
+        # An FMU that does not declare them is refused by name, before any call.
+        ctrl.provides_directional_derivative = False
         with pytest.raises(trim.RunnerError, match=f"controller FMU {controller_fmu} does not provide directional"):
             ctrl.directional_derivative(ctrl.derivative_names, ctrl.state_names[:1], [1.0])
 
