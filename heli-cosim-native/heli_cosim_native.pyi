@@ -14,7 +14,9 @@ class CallbackError(Exception):
 
 FmuArg = tuple[int, int, dict[str, int]]
 LinkArg = tuple[int, int, list[int], list[int], list[int]]
-TransferArg = tuple[int, int, list[int], list[int], int, int | None, list[int] | None]
+TransferArg = tuple[
+    int, int, list[int], list[int], int, int | None, list[int] | None, tuple[int, list[int], list[int]] | None
+]
 
 class CsLoop:
     def __init__(

@@ -84,6 +84,37 @@ pub enum Delivery {
     Intermediate { link: usize },
 }
 
+/// A source's direct feedthrough along its inputs' rates, added to its
+/// first output derivatives (`heli_cosim.coupling.Feedthrough`): the
+/// directional derivative of its outputs over `inputs` along the first
+/// output derivatives of `rate_outputs` of `rate_source`.
+pub struct Feedthrough {
+    pub rate_source: usize,
+    rate_outputs: Vec<u32>,
+    ones: Vec<i32>,
+    inputs: Vec<u32>,
+    seed: Vec<f64>,
+    along: Vec<f64>,
+}
+
+impl Feedthrough {
+    pub fn new(
+        rate_source: usize,
+        rate_outputs: Vec<u32>,
+        inputs: Vec<u32>,
+        n_outputs: usize,
+    ) -> Feedthrough {
+        Feedthrough {
+            rate_source,
+            ones: vec![1; rate_outputs.len()],
+            seed: vec![0.0; rate_outputs.len()],
+            along: vec![0.0; n_outputs],
+            rate_outputs,
+            inputs,
+        }
+    }
+}
+
 /// The source's output derivatives of orders 1..order of some outputs,
 /// handed to the target's inputs each step after the exchange.
 pub struct Transfer {
@@ -97,6 +128,7 @@ pub struct Transfer {
     inputs: Vec<u32>,
     rates: Vec<f64>,
     pub delivery: Delivery,
+    pub feedthrough: Option<Feedthrough>,
 }
 
 impl Transfer {
@@ -107,6 +139,7 @@ impl Transfer {
         inputs: &[u32],
         order: usize,
         delivery: Delivery,
+        feedthrough: Option<Feedthrough>,
     ) -> Transfer {
         let orders = (1..=order as i32)
             .flat_map(|k| std::iter::repeat_n(k, outputs.len()))
@@ -119,6 +152,7 @@ impl Transfer {
             rates: vec![0.0; order * outputs.len()],
             orders,
             delivery,
+            feedthrough,
         }
     }
 
@@ -140,7 +174,21 @@ impl Transfer {
         links: &[Link],
         answerers: &mut [Option<Answerer>; 2],
     ) -> Call {
-        fmus[self.source].get_output_derivatives(&self.outputs, &self.orders, &mut self.rates)?;
+        let source = &fmus[self.source];
+        source.get_output_derivatives(&self.outputs, &self.orders, &mut self.rates)?;
+        if let Some(f) = &mut self.feedthrough {
+            fmus[f.rate_source].get_output_derivatives(&f.rate_outputs, &f.ones, &mut f.seed)?;
+            let n = f.along.len();
+            source.get_directional_derivative(
+                &self.outputs[..n],
+                &f.inputs,
+                &f.seed,
+                &mut f.along,
+            )?;
+            for (rate, d) in self.rates.iter_mut().zip(&f.along) {
+                *rate += d;
+            }
+        }
         match self.delivery {
             Delivery::InputDerivatives => {
                 fmus[self.target].set_input_derivatives(&self.inputs, &self.orders, &self.rates)

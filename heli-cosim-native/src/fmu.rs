@@ -77,6 +77,7 @@ functions!(
         do_step: fmi2DoStep fmi2DoStepTYPE,
         get_output_derivatives: fmi2GetRealOutputDerivatives fmi2GetRealOutputDerivativesTYPE,
         set_input_derivatives: fmi2SetRealInputDerivatives fmi2SetRealInputDerivativesTYPE,
+        get_directional_derivative: fmi2GetDirectionalDerivative fmi2GetDirectionalDerivativeTYPE,
         set_time: fmi2SetTime fmi2SetTimeTYPE,
         set_continuous_states: fmi2SetContinuousStates fmi2SetContinuousStatesTYPE,
         get_derivatives: fmi2GetDerivatives fmi2GetDerivativesTYPE,
@@ -90,6 +91,7 @@ functions!(
         set_float64: fmi3SetFloat64 fmi3SetFloat64TYPE,
         do_step: fmi3DoStep fmi3DoStepTYPE,
         get_output_derivatives: fmi3GetOutputDerivatives fmi3GetOutputDerivativesTYPE,
+        get_directional_derivative: fmi3GetDirectionalDerivative fmi3GetDirectionalDerivativeTYPE,
         set_time: fmi3SetTime fmi3SetTimeTYPE,
         set_continuous_states: fmi3SetContinuousStates fmi3SetContinuousStatesTYPE,
         get_derivatives: fmi3GetContinuousStateDerivatives fmi3GetContinuousStateDerivativesTYPE,
@@ -222,6 +224,52 @@ impl Fmu {
                 function: "fmi3SetInputDerivatives",
                 status: MISSING,
             }),
+        }
+    }
+
+    /// The directional derivative of the outputs `unknowns` along `seed`
+    /// over the inputs `knowns`, into `values` (one per unknown).
+    pub fn get_directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        values: &mut [f64],
+    ) -> Call {
+        debug_assert!(knowns.len() == seed.len() && unknowns.len() == values.len());
+        let c = self.component;
+        let (u, nu, k, nk) = (
+            unknowns.as_ptr(),
+            unknowns.len(),
+            knowns.as_ptr(),
+            knowns.len(),
+        );
+        let (s, x) = (seed.as_ptr(), values.as_mut_ptr());
+        match self.table {
+            Table::Fmi2(f) => call!(
+                "fmi2GetDirectionalDerivative",
+                f.get_directional_derivative,
+                c,
+                u,
+                nu,
+                k,
+                nk,
+                s,
+                x
+            ),
+            Table::Fmi3(f) => call!(
+                "fmi3GetDirectionalDerivative",
+                f.get_directional_derivative,
+                c,
+                u,
+                nu,
+                k,
+                nk,
+                s,
+                nk,
+                x,
+                nu
+            ),
         }
     }
 

@@ -26,7 +26,7 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 
-use coupling::{Delivery, Link, Transfer};
+use coupling::{Delivery, Feedthrough, Link, Transfer};
 use cs_loop::{Grid, Loop, Stop, Table};
 use extrapolation::Extrapolation;
 use fmu::{CallFailed, Fmu};
@@ -53,7 +53,9 @@ type FmuArg = (u8, usize, HashMap<String, usize>);
 type LinkArg = (usize, usize, Vec<u32>, Vec<usize>, Vec<u32>);
 /// (source, target, outputs, inputs, order, the link whose inputs an
 /// intermediate delivery extrapolates (None: input derivatives), the
-/// positions of R_11..R_33 among the inputs).
+/// positions of R_11..R_33 among the inputs, the feedthrough: (the
+/// instance whose outputs' rates feed the source's inputs, those outputs,
+/// those inputs)).
 type TransferArg = (
     usize,
     usize,
@@ -62,6 +64,7 @@ type TransferArg = (
     usize,
     Option<usize>,
     Option<Vec<usize>>,
+    Option<(usize, Vec<u32>, Vec<u32>)>,
 );
 
 fn fmus(args: Vec<FmuArg>) -> PyResult<[Fmu; 2]> {
@@ -149,7 +152,7 @@ impl CsLoop {
         }
         let mut answerers: [Option<_>; 2] = [None, None];
         let mut made = Vec::new();
-        for (source, target, outputs, inputs, order, link, at) in transfers {
+        for (source, target, outputs, inputs, order, link, at, along) in transfers {
             if source > 1
                 || target > 1
                 || outputs.len() != inputs.len()
@@ -173,7 +176,33 @@ impl CsLoop {
                         "an intermediate transfer extrapolates the inputs of a link to its target",
                     )),
                 };
-            let transfer = Transfer::new(source, target, &outputs, &inputs, order, delivery);
+            let feedthrough = match along {
+                None => None,
+                Some((rate_source, rate_outputs, ins))
+                    if rate_source <= 1 && rate_outputs.len() == ins.len() =>
+                {
+                    Some(Feedthrough::new(
+                        rate_source,
+                        rate_outputs,
+                        ins,
+                        outputs.len(),
+                    ))
+                }
+                Some(_) => {
+                    return Err(PyValueError::new_err(
+                        "a feedthrough's source is 0 or 1, one rate an input",
+                    ))
+                }
+            };
+            let transfer = Transfer::new(
+                source,
+                target,
+                &outputs,
+                &inputs,
+                order,
+                delivery,
+                feedthrough,
+            );
             if let Delivery::Intermediate { .. } = transfer.delivery {
                 if !fmus[target].is_fmi3() || answerers[target].is_some() {
                     return Err(PyValueError::new_err(
