@@ -104,7 +104,7 @@ class Flight:
     def __init__(
         self, setup: Setup, step: float, stop: float, order: int, master: Master, stand_in: ReturnsAtOnce | None = None
     ):
-        self.intermediate = intermediate_inputs(setup, order, master)
+        self.intermediate = intermediate_inputs(setup, order, master)  # (controller's, plant's)
         self._pair = instance_pair(setup, Interface.CO_SIMULATION, False, self.intermediate)
         self.ctrl, self.plant = self._pair.__enter__()
         if stand_in is not None:

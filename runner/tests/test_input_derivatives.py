@@ -12,7 +12,7 @@ import pytest
 from heli_cosim.cli.cosim import main
 from heli_cosim.connections import Side, load_side
 from heli_cosim.cosim import CsExperiment, Master, cosim_instances, input_derivative_order, intermediate_inputs
-from heli_cosim.coupling import CouplingPlan
+from heli_cosim.coupling import CONTROLLER, CouplingPlan
 from heli_cosim.errors import RunnerError
 from heli_cosim.intermediate import IntermediateInputs
 from heli_cosim.setup import prepare
@@ -86,8 +86,9 @@ def test_an_fmi3_controller_takes_them_only_with_intermediate_update(tmp_path):
     assert setup.controller.provides_intermediate_update
     assert input_derivative_order(setup) == 1
     for master in Master:
-        assert intermediate_inputs(setup, 1, master) is not None
-        assert intermediate_inputs(setup, 0, master) is None
+        controller, plant = intermediate_inputs(setup, 1, master)
+        assert controller is not None and plant is None
+        assert intermediate_inputs(setup, 0, master) == (None, None)
 
 
 class _Bound:
@@ -116,9 +117,17 @@ def _so3(w):
 
 
 def _intermediate(setup, order=1):
-    transfer = CouplingPlan.of(setup, order).intermediate
+    transfer = CouplingPlan.of(setup, order).intermediate(CONTROLLER)
     assert transfer is not None
     return transfer
+
+
+def _bind(inputs, order, base, fmus):
+    """Bind `inputs` to the double's rates as the fmpy master does."""
+    n = len(inputs.required)
+    buf = np.zeros(order * n)
+    read = fmus.bind_output_derivatives(list(range(order * n)), [1] * (order * n), buf)
+    inputs.bind(order, base, fmus, buf, read)
 
 
 @pytest.mark.parametrize("order", [1, 2])
@@ -143,7 +152,7 @@ def test_the_intermediate_inputs_are_the_extrapolation_of_the_plants_outputs(tmp
     if order > 1:
         rates[1][attitude] = (r0 @ (hat @ hat + hat_dot)).ravel()  # R'' = R ((w^x)^2 + w'^x)
     fmus = _Bound(rates)
-    inputs.bind(order, base, fmus, fmus)  # type: ignore[arg-type]
+    _bind(inputs, order, base, fmus)
     inputs.start_step(2.0)
     inputs.callback(None, 2.0 + 0.004, False, False, False, False, None, None)
     assert fmus.set_values == []  # nothing asked, nothing set
@@ -169,14 +178,14 @@ def test_an_error_inside_the_callback_reaches_the_master_after_the_step(tmp_path
         raise RuntimeError("fmi3SetFloat64 failed")
 
     fmus.bind_reals = lambda vrs, buf: ((lambda: None), refused)  # type: ignore[method-assign]
-    inputs.bind(1, np.zeros(len(inputs.required)), fmus, fmus)  # type: ignore[arg-type]
+    _bind(inputs, 1, np.zeros(len(inputs.required)), fmus)
     inputs.start_step(0.0)
     inputs.callback(None, 0.001, True, False, False, False, None, None)  # ctypes would swallow it
     with pytest.raises(RunnerError, match="intermediate-update callback failed: fmi3SetFloat64 failed"):
         inputs.check()
     inputs.check()  # told once
     with pytest.raises(RunnerError, match="order >= 1"):
-        inputs.bind(0, np.zeros(len(inputs.required)), fmus, fmus)  # type: ignore[arg-type]
+        inputs.bind(0, np.zeros(len(inputs.required)), fmus, np.zeros(0), lambda: None)  # type: ignore[arg-type]
 
 
 def _fly(setup, order, stop=0.3, step=0.1, master=Master.FMPY):

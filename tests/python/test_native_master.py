@@ -29,7 +29,14 @@ import numpy as np
 import pytest
 
 from heli_cosim.cli.cosim import main as heli_cosim
-from heli_cosim.cosim import CsExperiment, Master, cosim_instances, input_derivative_order, intermediate_inputs
+from heli_cosim.cosim import (
+    CsExperiment,
+    Master,
+    cosim_instances,
+    input_derivative_order,
+    intermediate_inputs,
+    plant_input_derivative_order,
+)
 from heli_cosim.errors import RunnerError
 from heli_cosim.fmi import Interface
 from heli_cosim.instances import Instance
@@ -69,6 +76,11 @@ def _experiments(repo: Path) -> dict[str, list[str]]:
         + HIFI_ON,
         "fmi3 controller fmi2 plant 10 ms intermediate": pair(d3, d2) + ["--step", "0.01"],
         "fmi2 controller fmi3 plant 5 ms derivatives": pair(d2, d3) + ["--step", "0.005"],
+        "fmi2 10 ms controller inputs only": pair(d2, d2) + ["--step", "0.01", "--plant-input-derivatives", "0"],
+        "fmi2 10 ms plant inputs only": pair(d2, d2)
+        + ["--step", "0.01", "--input-derivatives", "0", "--plant-input-derivatives", "1"],
+        "fmi3 10 ms plant inputs only": pair(d3, d3)
+        + ["--step", "0.01", "--input-derivatives", "0", "--plant-input-derivatives", "1"],
         "ssp paper": ["--ssp", ssp, "--parameter-set", "paper"],
         "ssp mass_drop": ["--ssp", ssp, "--parameter-set", "mass_drop"],
         "model exchange fmi2": pair(d2, d2) + ["--interface", "model-exchange", "--stop-time", "12"],
@@ -109,6 +121,10 @@ def _describe(name: str, args: tuple[Any, ...]) -> tuple[Any, ...]:
     """A C call's arguments as values (the component left out)."""
     if name.endswith("DoStep"):
         return (args[1], args[2])
+    if name.endswith("DirectionalDerivative"):
+        # FMI 2.0 (c, unknowns, nu, knowns, nk, seed, out), FMI 3.0 with the seed's and the result's sizes
+        nu, nk = args[2], args[4]
+        return (tuple(args[1][:nu]), tuple(args[3][:nk]), tuple(args[5][:nk]))
     if not name.endswith(("Real", "Float64", "Derivatives")):
         return args[1:]
     n = args[2]
@@ -154,9 +170,10 @@ class Traced:
 def _fly(setup, experiment, instrument=None):
     """One heli-cosim run on a fresh pair, `instrument(instances)` called before the loop."""
     order = input_derivative_order(setup, experiment.input_derivatives)
-    intermediate = intermediate_inputs(setup, order, experiment.master)
-    pair = [Instance(setup.controller, Interface.CO_SIMULATION, intermediate=intermediate),
-            Instance(setup.plant, Interface.CO_SIMULATION)]
+    plant_order = plant_input_derivative_order(setup, experiment.plant_input_derivatives, controller_order=order)
+    intermediate = intermediate_inputs(setup, order, experiment.master, plant_order)
+    pair = [Instance(setup.controller, Interface.CO_SIMULATION, intermediate=intermediate[0]),
+            Instance(setup.plant, Interface.CO_SIMULATION, intermediate=intermediate[1])]
     try:
         instances = [i.instance for i in pair]
         tool = instrument(instances) if instrument is not None else None
@@ -245,7 +262,8 @@ def test_an_fmu_error_in_the_loop_is_the_same_error_at_the_same_step(fmi2_fmus, 
     for master in Master:
         caplog.clear()
         with caplog.at_level(logging.INFO, logger="heli_cosim.fmu_log"):
-            experiment = CsExperiment(0.0, 1.0, 0.001, 0.01, 1, master)
+            # the plant's commands held: the NaN reaches it at the exchange, not in a callback
+            experiment = CsExperiment(0.0, 1.0, 0.001, 0.01, 1, master, plant_input_derivatives=0)
             _, result, error, problems = _fly(setup, experiment, lambda i: Traced(i, NanCommand(0.25)))
         assert result is None and error is not None
         logged = [r.getMessage() for r in caplog.records if r.name == "heli_cosim.fmu_log"]

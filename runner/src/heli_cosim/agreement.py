@@ -80,13 +80,21 @@ def cosim_agreement(
     step: float,
     input_derivatives: int | None = None,
     params: Sequence[str] = (),
+    plant_input_derivatives: int | None = None,
 ) -> Agreement:
     """The default experiment in Co-Simulation at `step` (and `input_derivatives`,
-    as heli-cosim takes them) against `reference` (names, data) at the probe times."""
+    `plant_input_derivatives`, as heli-cosim takes them) against `reference`
+    (names, data) at the probe times."""
     from .cosim import run_cosim
 
     # every probe time is a whole second, and so a communication point of every step that divides 1 s
     names, data = run_cosim(
-        controller, plant, step=step, output_interval=1.0, params=list(params), input_derivatives=input_derivatives
+        controller,
+        plant,
+        step=step,
+        output_interval=1.0,
+        params=list(params),
+        input_derivatives=input_derivatives,
+        plant_input_derivatives=plant_input_derivatives,
     )
     return agreement(names, data, *reference)

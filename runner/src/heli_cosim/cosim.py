@@ -6,7 +6,10 @@ with input derivatives (order k >= 1) the plant's output derivatives of orders
 1..k at t_k, read after its inputs are set (v-dot depends on them) -> the
 controller's input derivatives (FMI 2.0: in force for its next step only) or,
 FMI 3.0, the controller's inputs set extrapolated from them whenever it calls
-back inside its step (Intermediate Update Mode, `intermediate`), then
+back inside its step (Intermediate Update Mode, `intermediate`); with plant
+input derivatives, then the controller's first output derivatives (with
+its feedthrough along the plant's where it was not told them) -> the
+plant's input derivatives, or its inputs set in its callback; then
 doStep(controller), doStep(plant) from t_k to t_{k+1}.
 
 Two masters step it, on the same instances and the same plan: the native
@@ -26,11 +29,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .connections import Side
-from .coupling import CONTROLLER, Coupling, CouplingPlan, input_derivative_call
+from .coupling import CONTROLLER, PLANT, Coupling, CouplingPlan, input_derivative_call, rates_call
 from .errors import RunnerError
 from .fmi import FmiVersion, FmuInstance, Interface
 from .instances import instance_pair
-from .intermediate import IntermediateCallback, IntermediateInputs
+from .intermediate import IntermediateCallback, IntermediateInputs, Intermediates
 from .parameters import apply_assignments
 from .progress import Progress
 from .recorder import Recorder
@@ -121,6 +124,35 @@ def input_derivative_order(setup: Setup, requested: int | None = None, option: s
     return requested
 
 
+def plant_input_derivative_order(
+    setup: Setup, requested: int | None = None, option: str = "order", controller_order: int | None = None
+) -> int:
+    """The order of the plant inputs' extrapolation a Co-Simulation run
+    hands over (the controller's output derivatives): `requested`, or with
+    None the highest both declare (the controller's maxOutputDerivativeOrder
+    when the plant takes inputs inside its steps: FMI 2.0
+    canInterpolateInputs, FMI 3.0 providesIntermediateUpdate; else 0), and
+    0 when `controller_order` is 0: a run that holds the controller's inputs
+    holds both sides unless asked (the loop heli-sim flies). A request
+    beyond what both declare is an error naming `option`."""
+    ctrl, plant = setup.controller, setup.plant
+    if requested is not None and not 0 <= requested <= MAX_INPUT_DERIVATIVES:
+        raise RunnerError(f"{option} {requested}: the order must be 0 to {MAX_INPUT_DERIVATIVES}")
+    fmi3 = plant.fmi_version is FmiVersion.FMI3
+    takes = plant.provides_intermediate_update if fmi3 else plant.can_interpolate_inputs
+    highest = min(ctrl.max_output_derivative_order, MAX_INPUT_DERIVATIVES if takes else 0)
+    if requested is None:
+        return 0 if controller_order == 0 else highest
+    if requested > highest:
+        flag = "providesIntermediateUpdate" if fmi3 else "canInterpolateInputs"
+        raise RunnerError(
+            f"{option} {requested}: the controller FMU {ctrl.path} declares maxOutputDerivativeOrder="
+            f'"{ctrl.max_output_derivative_order}" and the plant FMU {plant.path} {flag}='
+            f'"{str(takes).lower()}": at most {highest}'
+        )
+    return requested
+
+
 class Master(Enum):
     """Who executes the coupling: heli_cosim_native (no Python per step), or
     the runner's own Python over fmpy's calls (the reference)."""
@@ -142,20 +174,31 @@ class CsExperiment:
     output_interval: float | None = None
     input_derivatives: int | None = None
     master: Master = Master.NATIVE
+    #: the plant inputs' extrapolation order (None: as
+    #: `plant_input_derivative_order` chooses)
+    plant_input_derivatives: int | None = None
 
 
-def intermediate_inputs(setup: Setup, order: int, master: Master = Master.NATIVE) -> IntermediateCallback | None:
-    """What an FMI 3.0 controller must be instantiated with to get its inputs
-    extrapolated to `order` inside its steps by `master`; None for FMI 2.0
-    (input derivatives) and order 0."""
-    transfer = CouplingPlan.of(setup, order).intermediate
-    if transfer is None:
-        return None
-    if master is Master.NATIVE:
-        from .native import NativeIntermediate
+def intermediate_inputs(
+    setup: Setup, order: int, master: Master = Master.NATIVE, plant_order: int = 0
+) -> Intermediates:
+    """What each FMI 3.0 instance must be instantiated with to get its inputs
+    extrapolated inside its steps by `master`: the controller's to `order`,
+    the plant's to `plant_order`; None for FMI 2.0 (input derivatives) and
+    order 0."""
+    plan = CouplingPlan.of(setup, order, plant_order)
+    callbacks: list[IntermediateCallback | None] = []
+    for target in (CONTROLLER, PLANT):
+        transfer = plan.intermediate(target)
+        if transfer is None:
+            callbacks.append(None)
+        elif master is Master.NATIVE:
+            from .native import NativeIntermediate
 
-        return NativeIntermediate(transfer)
-    return IntermediateInputs(transfer)
+            callbacks.append(NativeIntermediate(transfer))
+        else:
+            callbacks.append(IntermediateInputs(transfer))
+    return callbacks[0], callbacks[1]
 
 
 def initialize(
@@ -206,7 +249,7 @@ class FmpySteps:
         coupling: Coupling,
         grid: TimeGrid,
         rec: Recorder,
-        intermediate: IntermediateCallback | None,
+        intermediate: Intermediates,
     ):
         self.instances, self.coupling, self.grid, self.rec = instances, coupling, grid, rec
         self.hand_over: list[Callable[[float], None]] = []
@@ -215,17 +258,17 @@ class FmpySteps:
         for transfer in coupling.plan.transfers:
             if transfer.intermediate:
                 target = instances[transfer.target]
-                if transfer.target != CONTROLLER or not isinstance(intermediate, IntermediateInputs):
+                answerer = intermediate[transfer.target]
+                if not isinstance(answerer, IntermediateInputs):
                     raise RunnerError(
                         f"input extrapolation of order {transfer.order}: for the fmpy master the FMI 3.0 "
                         f"{target.role} must be instantiated with the Python intermediate-update callback "
                         "(cosim.intermediate_inputs)"
                     )
-                intermediate.bind(
-                    transfer.order, coupling.inputs(transfer.target), target, instances[transfer.source]
-                )
-                self.answerers[transfer.target] = intermediate
-                self.hand_over.append(intermediate.start_step)
+                rates, read = rates_call(transfer, instances)
+                answerer.bind(transfer.order, coupling.inputs(transfer.target), target, rates, read)
+                self.answerers[transfer.target] = answerer
+                self.hand_over.append(answerer.start_step)
             else:
                 self.hand_over.append(_at_any_time(input_derivative_call(transfer, instances)))
         self.k = 0
@@ -283,25 +326,29 @@ class CsLoop:
         setup: Setup,
         experiment: CsExperiment,
         progress: Progress | None = None,
-        intermediate: IntermediateCallback | None = None,
+        intermediate: Intermediates = (None, None),
     ):
         e = experiment
         self.grid = TimeGrid.make(e.start, e.stop, e.step, e.output_interval)
         self.input_derivatives = order = input_derivative_order(setup, e.input_derivatives)
-        plan = CouplingPlan.of(setup, order)
-        if plan.intermediate is not None and intermediate is None:
-            raise RunnerError(
-                f"input extrapolation of order {order}: the FMI 3.0 controller must be instantiated with "
-                "an intermediate-update callback (cosim.intermediate_inputs)"
-            )
+        self.plant_input_derivatives = plant_order = plant_input_derivative_order(
+            setup, e.plant_input_derivatives, controller_order=order
+        )
+        plan = CouplingPlan.of(setup, order, plant_order)
         if e.master is Master.NATIVE:
             from .native import NativeIntermediate, NativeSteps, module
 
             module()  # before initialising: a missing extension says so first
-            if plan.intermediate is not None and not isinstance(intermediate, NativeIntermediate):
+        for target, instance in ((CONTROLLER, ctrl), (PLANT, plant)):
+            transfer = plan.intermediate(target)
+            if transfer is None:
+                continue
+            given = intermediate[target]
+            kind = "native " if e.master is Master.NATIVE else ""
+            if given is None or (e.master is Master.NATIVE and not isinstance(given, NativeIntermediate)):
                 raise RunnerError(
-                    f"input extrapolation of order {order}: for the native master the FMI 3.0 controller must be "
-                    "instantiated with the native intermediate-update callback (cosim.intermediate_inputs)"
+                    f"input extrapolation of order {transfer.order}: the FMI 3.0 {instance.role} must be "
+                    f"instantiated with the {kind}intermediate-update callback (cosim.intermediate_inputs)"
                 )
         coupling = initialize(ctrl, plant, setup, e.start, self.grid.stop, plan=plan)
         self.rec = Recorder(setup.names, self.grid.n_records)
@@ -353,7 +400,7 @@ def cosim_instances(
     setup: Setup,
     experiment: CsExperiment,
     progress: Progress | None = None,
-    intermediate: IntermediateCallback | None = None,
+    intermediate: Intermediates = (None, None),
 ) -> tuple[list[str], np.ndarray]:
     """Run the CS loop on two instantiated slaves (of either FMI version);
     `experiment` and `intermediate` as `CsLoop` takes them."""
@@ -388,22 +435,26 @@ def run_cosim(
     logging_on: bool = False,
     input_derivatives: int | None = None,
     master: Master = Master.NATIVE,
+    plant_input_derivatives: int | None = None,
 ) -> tuple[list[str], np.ndarray]:
     """Closed loop in Co-Simulation.
 
     controller, plant: paths of the FMUs (or ``Side`` objects); params: list of
     ``NAME=VALUE`` strings (``plant.``/``controller.`` prefixes) or a dict.
     stop_time/start_time/step default to the controller's DefaultExperiment
-    (else 60 s / 0 / 1 ms); input_derivatives to the highest order both FMUs
-    declare (0: the zero-order hold alone); master: who steps the loop.
-    Returns (column names, data array [n_rows, n_cols]).
+    (else 60 s / 0 / 1 ms); input_derivatives (the controller's inputs) to
+    the highest order both FMUs declare (0: the zero-order hold alone),
+    plant_input_derivatives (the plant's) as `plant_input_derivative_order`
+    (with input_derivatives 0 both sides are held unless it is given);
+    master: who steps the loop. Returns (column names, data array [n_rows, n_cols]).
     """
     if setup is None:
         setup = prepare(controller, plant, params)
     start, stop, step = experiment_times(setup, start_time, stop_time, step)
     order = input_derivative_order(setup, input_derivatives)
-    experiment = CsExperiment(start, stop, step, output_interval, order, master)
-    intermediate = intermediate_inputs(setup, order, master)
+    plant_order = plant_input_derivative_order(setup, plant_input_derivatives, controller_order=order)
+    experiment = CsExperiment(start, stop, step, output_interval, order, master, plant_order)
+    intermediate = intermediate_inputs(setup, order, master, plant_order)
     with instance_pair(setup, Interface.CO_SIMULATION, logging_on, intermediate) as (ctrl, plant_fmu):
         with Progress(start, stop, enabled=progress) as bar:
             return cosim_instances(ctrl, plant_fmu, setup, experiment, bar, intermediate)

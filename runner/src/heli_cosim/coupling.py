@@ -46,13 +46,28 @@ class Link:
 
 
 @dataclass(frozen=True)
+class Feedthrough:
+    """What a source's output derivatives leave out when it was not told its
+    inputs' rates (FMI 3.0 has no input derivatives; an FMI 2.0 source whose
+    inputs are held got none): its direct feedthrough along them, the
+    directional derivative of its outputs over its `inputs` along the first
+    output derivatives of `rate_outputs` of `rate_source` (which feeds
+    those inputs)."""
+
+    rate_source: int
+    rate_outputs: tuple[int, ...]
+    inputs: tuple[int, ...]
+
+
+@dataclass(frozen=True)
 class DerivativeTransfer:
     """The derivatives of orders 1..`order` of the source's `outputs`, read
-    each step after the exchange and handed to the target's `inputs`: set
-    as its input derivatives (FMI 2.0), or, `intermediate`, its inputs set
-    extrapolated from them whenever it calls back inside its step (FMI 3.0
-    Intermediate Update Mode; `attitude`: the positions in `inputs` of
-    R_11..R_33, extrapolated on SO(3))."""
+    each step after the exchange (with its `feedthrough` added to the first,
+    if any) and handed to the target's `inputs`: set as its input
+    derivatives (FMI 2.0), or, `intermediate`, its inputs set extrapolated
+    from them whenever it calls back inside its step (FMI 3.0 Intermediate
+    Update Mode; `attitude`: the positions in `inputs` of R_11..R_33,
+    extrapolated on SO(3))."""
 
     source: int
     target: int
@@ -61,6 +76,7 @@ class DerivativeTransfer:
     order: int
     intermediate: bool = False
     attitude: tuple[int, ...] | None = None
+    feedthrough: Feedthrough | None = None
 
     @property
     def orders(self) -> list[int]:
@@ -78,9 +94,10 @@ class CouplingPlan:
     transfers: tuple[DerivativeTransfer, ...] = ()
 
     @classmethod
-    def of(cls, setup: Setup, order: int = 0) -> CouplingPlan:
+    def of(cls, setup: Setup, order: int = 0, plant_order: int = 0) -> CouplingPlan:
         """The plan of `setup` with the plant's output derivatives of orders
-        1..`order` handed to the controller (none for 0)."""
+        1..`order` handed to the controller, then the controller's of orders
+        1..`plant_order` to the plant (none for 0)."""
         to_ctrl, to_plant = setup.connections.to_controller, setup.connections.to_plant
         cout, pout = setup.controller.real_outputs, setup.plant.real_outputs
         cidx = {v.name: i for i, v in enumerate(cout)}
@@ -93,22 +110,49 @@ class CouplingPlan:
                 CONTROLLER, PLANT, _vrs(cout), tuple(cidx[a.name] for a, _ in to_plant), _vrs(b for _, b in to_plant)
             ),
         )
-        if order < 1 or not to_ctrl:
-            return cls(links)
-        intermediate = setup.controller.fmi_version is FmiVersion.FMI3
-        names = [b.name for _, b in to_ctrl]
-        attitude = None
-        if intermediate and all(n in names for n in ATTITUDE):
-            attitude = tuple(names.index(n) for n in ATTITUDE)
-        measurement = DerivativeTransfer(
-            PLANT, CONTROLLER, _vrs(a for a, _ in to_ctrl), _vrs(b for _, b in to_ctrl), order, intermediate, attitude
-        )
-        return cls(links, (measurement,))
+        transfers: list[DerivativeTransfer] = []
+        fmi3_controller = setup.controller.fmi_version is FmiVersion.FMI3
+        if order >= 1 and to_ctrl:
+            names = [b.name for _, b in to_ctrl]
+            attitude = None
+            if fmi3_controller and all(n in names for n in ATTITUDE):
+                attitude = tuple(names.index(n) for n in ATTITUDE)
+            transfers.append(
+                DerivativeTransfer(
+                    PLANT,
+                    CONTROLLER,
+                    _vrs(a for a, _ in to_ctrl),
+                    _vrs(b for _, b in to_ctrl),
+                    order,
+                    fmi3_controller,
+                    attitude,
+                )
+            )
+        if plant_order >= 1 and to_plant:
+            # The controller's outputs move with its inputs too: its output
+            # derivatives know that only from input derivatives (FMI 2.0,
+            # when they are handed over), else the feedthrough is added.
+            told = order >= 1 and not fmi3_controller
+            feedthrough = None
+            if not told and to_ctrl:
+                feedthrough = Feedthrough(PLANT, _vrs(a for a, _ in to_ctrl), _vrs(b for _, b in to_ctrl))
+            transfers.append(
+                DerivativeTransfer(
+                    CONTROLLER,
+                    PLANT,
+                    _vrs(a for a, _ in to_plant),
+                    _vrs(b for _, b in to_plant),
+                    plant_order,
+                    setup.plant.fmi_version is FmiVersion.FMI3,
+                    None,
+                    feedthrough,
+                )
+            )
+        return cls(links, tuple(transfers))
 
-    @property
-    def intermediate(self) -> DerivativeTransfer | None:
-        """The transfer answered in an intermediate-update callback, if any."""
-        return next((t for t in self.transfers if t.intermediate), None)
+    def intermediate(self, target: int) -> DerivativeTransfer | None:
+        """The transfer answered in `target`'s intermediate-update callback, if any."""
+        return next((t for t in self.transfers if t.intermediate and t.target == target), None)
 
 
 def _vrs(variables: Iterable[Variable]) -> tuple[int, ...]:
@@ -186,17 +230,40 @@ class Coupling:
         return next(link.inputs.buf for link in self.links if link.link.target == target)
 
 
-def input_derivative_call(transfer: DerivativeTransfer, instances: Sequence[FmuInstance]) -> BoundCall:
-    """A transfer delivered as input derivatives: one get of the source's
-    output derivatives and one set of the target's input derivatives over
-    one buffer."""
+def rates_call(transfer: DerivativeTransfer, instances: Sequence[FmuInstance]) -> tuple[np.ndarray, BoundCall]:
+    """The buffer of a transfer's rates (orders 1..order of its outputs, one
+    block an order) and the call that reads them: the source's output
+    derivatives, and its feedthrough added to the first block."""
     orders = transfer.orders
     buf = np.zeros(len(orders))
-    get = instances[transfer.source].bind_output_derivatives(list(transfer.outputs) * transfer.order, orders, buf)
-    set_ = instances[transfer.target].bind_input_derivatives(list(transfer.inputs) * transfer.order, orders, buf)
+    source = instances[transfer.source]
+    get = source.bind_output_derivatives(list(transfer.outputs) * transfer.order, orders, buf)
+    f = transfer.feedthrough
+    if f is None:
+        return buf, get
+    seed = np.zeros(len(f.rate_outputs))
+    get_seed = instances[f.rate_source].bind_output_derivatives(list(f.rate_outputs), [1] * len(seed), seed)
+    unknowns, knowns, n = list(transfer.outputs), list(f.inputs), len(transfer.outputs)
+
+    def read() -> None:
+        get()
+        get_seed()
+        buf[:n] += np.array(source.get_directional_derivative(unknowns, knowns, seed.tolist()))
+
+    return buf, read
+
+
+def input_derivative_call(transfer: DerivativeTransfer, instances: Sequence[FmuInstance]) -> BoundCall:
+    """A transfer delivered as input derivatives: the read of its rates
+    (`rates_call`) and one set of the target's input derivatives over one
+    buffer."""
+    buf, read = rates_call(transfer, instances)
+    set_ = instances[transfer.target].bind_input_derivatives(
+        list(transfer.inputs) * transfer.order, transfer.orders, buf
+    )
 
     def hand_over() -> None:
-        get()
+        read()
         set_()
 
     return hand_over

@@ -184,7 +184,8 @@ class Fmi2Instance(FmpyInstance):
     c_derivatives = ("fmi2GetRealOutputDerivatives", "fmi2SetRealInputDerivatives")
     list_derivatives = ("getRealOutputDerivatives", "setRealInputDerivatives")
     native_functions = (
-        *c_real, "fmi2DoStep", *c_derivatives, "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives"
+        *c_real, "fmi2DoStep", *c_derivatives, "fmi2GetDirectionalDerivative", "fmi2SetTime",
+        "fmi2SetContinuousStates", "fmi2GetDerivatives",
     )
 
     @classmethod
@@ -246,8 +247,8 @@ class Fmi3Instance(FmpyInstance):
     c_derivatives = ("fmi3GetOutputDerivatives", None)
     list_derivatives = ("getOutputDerivatives", None)
     native_functions = (
-        *c_real, "fmi3DoStep", "fmi3GetOutputDerivatives", "fmi3SetTime", "fmi3SetContinuousStates",
-        "fmi3GetContinuousStateDerivatives",
+        *c_real, "fmi3DoStep", "fmi3GetOutputDerivatives", "fmi3GetDirectionalDerivative", "fmi3SetTime",
+        "fmi3SetContinuousStates", "fmi3GetContinuousStateDerivatives",
     )
 
     def __init__(self, fmu: FMU, role: str):

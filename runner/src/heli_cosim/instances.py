@@ -16,7 +16,7 @@ from .fmpy_instance import instantiate
 from .fmu_log import FmuLog
 
 if TYPE_CHECKING:
-    from .intermediate import IntermediateCallback
+    from .intermediate import IntermediateCallback, Intermediates
     from .setup import Setup
 
 
@@ -82,15 +82,15 @@ class Instance:
 
 @contextmanager
 def instance_pair(
-    setup: Setup, interface: Interface, logging_on: bool = False, intermediate: IntermediateCallback | None = None
+    setup: Setup, interface: Interface, logging_on: bool = False, intermediate: Intermediates = (None, None)
 ) -> Iterator[tuple[FmuInstance, FmuInstance]]:
     """The controller and plant instances of `setup` for `interface`, both
-    terminated and freed on exit, also when the second fails to load; the
-    controller with `intermediate` (FMI 3.0 Intermediate Update Mode)."""
-    ci = Instance(setup.controller, interface, logging_on, intermediate=intermediate)
+    terminated and freed on exit, also when the second fails to load; each
+    with its `intermediate` callback (FMI 3.0 Intermediate Update Mode)."""
+    ci = Instance(setup.controller, interface, logging_on, intermediate=intermediate[0])
     pi = None
     try:
-        pi = Instance(setup.plant, interface, logging_on)
+        pi = Instance(setup.plant, interface, logging_on, intermediate=intermediate[1])
         yield ci.instance, pi.instance
     finally:
         if pi is not None:

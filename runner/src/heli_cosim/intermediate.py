@@ -38,6 +38,11 @@ class IntermediateCallback(Protocol):
     required: list[int]
 
 
+#: What each instance (controller, plant) is instantiated with to take its
+#: inputs inside its steps, if anything.
+Intermediates = tuple[IntermediateCallback | None, IntermediateCallback | None]
+
+
 def callback_failed(e: BaseException) -> RunnerError:
     """The error a failure inside the callback raises (from `e`) once the step returns."""
     return RunnerError(f"the intermediate-update callback failed: {e}")
@@ -69,7 +74,6 @@ class IntermediateInputs:
     def __init__(self, transfer: DerivativeTransfer):
         #: requiredIntermediateVariables: the inputs it sets
         self.required = list(transfer.inputs)
-        self._source_vrs = list(transfer.outputs)
         self._attitude = None if transfer.attitude is None else list(transfer.attitude)
         self._values = np.zeros(len(self.required))
         self._order = 0
@@ -87,22 +91,24 @@ class IntermediateInputs:
         #: function alive with the instance)
         self.callback = self._update
 
-    def bind(self, order: int, base: np.ndarray, target: FmuInstance, source: FmuInstance) -> None:
+    def bind(
+        self, order: int, base: np.ndarray, target: FmuInstance, rates: np.ndarray, read_rates: BoundCall
+    ) -> None:
         """Extrapolate to `order` (1 or 2) from `base`, the target's inputs as
-        set at each communication point, and the source's output derivatives."""
+        set at each communication point, and `rates` (orders 1..`order` of
+        each input, one block an order), which `read_rates` reads there
+        (`coupling.rates_call`)."""
         if order < 1:
             raise RunnerError(f"intermediate inputs need an extrapolation order >= 1, not {order}")
         n = len(self.required)
         self._order, self._base = order, base
-        flat = np.zeros(order * n)
-        self._rates = flat.reshape(order, n)
-        orders = [k for k in range(1, order + 1) for _ in range(n)]
-        self._read_rates = source.bind_output_derivatives(self._source_vrs * order, orders, flat)
+        self._rates = rates.reshape(order, n)
+        self._read_rates = read_rates
         _, self._write = target.bind_reals(self.required, self._values)
 
     def start_step(self, t: float) -> None:
-        """The communication point `t`: the source's output derivatives there
-        (read after its new inputs are set), and the attitude's body rates."""
+        """The communication point `t`: the rates there (read after the
+        source's new inputs are set), and the attitude's body rates."""
         self._t = t
         self._read_rates()
         if self._attitude is not None:

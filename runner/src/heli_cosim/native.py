@@ -65,7 +65,9 @@ def _transfer(plan: CouplingPlan, t: DerivativeTransfer) -> tuple[Any, ...]:
     if t.intermediate:
         link = next(i for i, k in enumerate(plan.links) if k.target == t.target)
     attitude = None if t.attitude is None else list(t.attitude)
-    return (t.source, t.target, list(t.outputs), list(t.inputs), t.order, link, attitude)
+    f = t.feedthrough
+    along = None if f is None else (f.rate_source, list(f.rate_outputs), list(f.inputs))
+    return (t.source, t.target, list(t.outputs), list(t.inputs), t.order, link, attitude, along)
 
 
 def raised(e: Exception, instances: Sequence[FmuInstance]) -> Exception:

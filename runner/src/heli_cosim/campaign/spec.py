@@ -82,6 +82,8 @@ class Experiment:
     max_step: float = math.inf
     #: co-simulation: the order of input derivatives handed over (heli-cosim's --input-derivatives)
     input_derivatives: int = 0
+    #: co-simulation: the order of the plant's (heli-cosim's --plant-input-derivatives)
+    plant_input_derivatives: int = 0
 
 
 @dataclass

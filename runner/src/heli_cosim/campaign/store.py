@@ -161,6 +161,7 @@ class Store:
             },
             # resolved from the campaign file and both FMUs' declarations (co-simulation)
             "input_derivatives": c.experiment.input_derivatives,
+            "plant_input_derivatives": c.experiment.plant_input_derivatives,
             "versions": versions(),
             "columns": schema(c).names,
             "sessions": [],

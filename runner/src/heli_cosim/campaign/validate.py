@@ -4,7 +4,7 @@ before any run. Every error names the file, the line and the key.
     [campaign]    name, description
     [fmus]        controller, plant (paths relative to the campaign file)
     [experiment]  interface, start_time, stop_time, step, output_interval;
-                  co-simulation: input_derivatives;
+                  co-simulation: input_derivatives, plant_input_derivatives;
                   model exchange: method, rtol, atol, max_step
     [parameters]  NAME = value (fixed) | [v1, v2, ...] (a grid axis) |
                   { distribution = "uniform" | "log-uniform", low, high } |
@@ -51,6 +51,7 @@ TABLES: dict[str, set[str] | None] = {
     "fmus": {"controller", "plant"},
     "experiment": {
         "interface", "start_time", "stop_time", "step", "output_interval", "input_derivatives",
+        "plant_input_derivatives",
         "method", "rtol", "atol", "max_step",
     },
     "parameters": None,
@@ -220,7 +221,7 @@ def _check(path: str, text: str, doc: dict[str, Any], where: Where) -> Campaign:
 
 
 def _check_experiment(where: Where, e: dict[str, Any], controller: Side, plant: Side) -> Experiment:
-    from ..cosim import TimeGrid, experiment_times, input_derivative_order
+    from ..cosim import TimeGrid, experiment_times, input_derivative_order, plant_input_derivative_order
 
     iface_name = e.get("interface", Interface.CO_SIMULATION.value)
     try:
@@ -238,7 +239,7 @@ def _check_experiment(where: Where, e: dict[str, Any], controller: Side, plant: 
             if key in e:
                 raise where.error("experiment", key, "applies to interface = 'model-exchange' only")
     else:
-        for key in ("step", "input_derivatives"):
+        for key in ("step", "input_derivatives", "plant_input_derivatives"):
             if key in e:
                 raise where.error(
                     "experiment", key, "applies to interface = 'co-simulation' only (ME: rtol, atol, max_step)"
@@ -254,22 +255,30 @@ def _check_experiment(where: Where, e: dict[str, Any], controller: Side, plant: 
             raise where.error("experiment", key, f"must be > 0, got {nums[key]:g}")
     if not stop > start:
         raise where.error("experiment", "stop_time", f"{stop:g} s is not after the start time {start:g} s")
-    input_derivatives = 0
+    orders = {"input_derivatives": 0, "plant_input_derivatives": 0}
     if interface is Interface.CO_SIMULATION:
         try:
             TimeGrid.make(start, stop, step, output_interval)
         except RunnerError as err:
             raise where.error("experiment", "step" if "step" in str(err) else "output_interval", str(err)) from None
-        requested = None
-        if "input_derivatives" in e:
-            requested = int(_number(where, "experiment", "input_derivatives", e["input_derivatives"], integer=True))
+        requested: dict[str, int | None] = {key: None for key in orders}
+        for key in orders:
+            if key in e:
+                requested[key] = int(_number(where, "experiment", key, e[key], integer=True))
         try:
-            input_derivatives = input_derivative_order(setup, requested, option="order")
+            orders["input_derivatives"] = input_derivative_order(setup, requested["input_derivatives"], "order")
         except RunnerError as err:
             raise where.error("experiment", "input_derivatives", str(err)) from None
+        try:
+            orders["plant_input_derivatives"] = plant_input_derivative_order(
+                setup, requested["plant_input_derivatives"], "order", orders["input_derivatives"]
+            )
+        except RunnerError as err:
+            raise where.error("experiment", "plant_input_derivatives", str(err)) from None
     return Experiment(
         interface, start, stop, step, output_interval, method,
-        nums.get("rtol", 1e-8), nums.get("atol", 1e-8), nums.get("max_step", math.inf), input_derivatives,
+        nums.get("rtol", 1e-8), nums.get("atol", 1e-8), nums.get("max_step", math.inf),
+        orders["input_derivatives"], orders["plant_input_derivatives"],
     )
 
 

@@ -28,7 +28,7 @@ from ..errors import RunnerError
 from ..files import sha256_of
 from ..fmi import FmuInstance, Interface
 from ..instances import Instance
-from ..intermediate import IntermediateCallback
+from ..intermediate import Intermediates
 from ..modelexchange import me_instances
 from ..setup import Setup, prepare
 from ..summary import flat_metrics, kappa_f, summarize
@@ -169,10 +169,10 @@ class Pair:
     """The two instances a chunk flies, re-instantiated after a failed run."""
 
     def __init__(
-        self, controller: Side, plant: Side, interface: Interface, intermediate: IntermediateCallback | None = None
+        self, controller: Side, plant: Side, interface: Interface, intermediate: Intermediates = (None, None)
     ):
         self.sides, self.interface = (controller, plant), interface
-        #: the FMI 3.0 controller's inputs inside its steps, for every run
+        #: the FMI 3.0 instances' inputs inside their steps, for every run
         self.intermediate = intermediate
         self.instances: tuple[Instance, Instance] | None = None
         self.used = False
@@ -187,9 +187,9 @@ class Pair:
             except Exception:  # an FMU that cannot be reset is replaced
                 self.discard()
         if self.instances is None:
-            c = Instance(self.sides[0], self.interface, echo_log=False, intermediate=self.intermediate)
+            c = Instance(self.sides[0], self.interface, echo_log=False, intermediate=self.intermediate[0])
             try:
-                p = Instance(self.sides[1], self.interface, echo_log=False)
+                p = Instance(self.sides[1], self.interface, echo_log=False, intermediate=self.intermediate[1])
             except BaseException:
                 c.close(terminate=False)
                 raise
@@ -220,8 +220,9 @@ def _free_pairs() -> None:
 def pair_for(controller: Side, plant: Side, e: Experiment, master: Master) -> Pair:
     """This thread's pair for flying `e` by `master`: the last chunk's, if it
     flew the same FMUs the same way, else a new one (the old one freed)."""
-    order = e.input_derivatives if e.interface is Interface.CO_SIMULATION else 0
-    key = (str(controller.path), str(plant.path), e.interface, order, master)
+    cs = e.interface is Interface.CO_SIMULATION
+    order, plant_order = (e.input_derivatives, e.plant_input_derivatives) if cs else (0, 0)
+    key = (str(controller.path), str(plant.path), e.interface, order, plant_order, master)
     thread = threading.get_ident()
     kept = _PAIRS.get(thread)
     if kept is not None and kept[0] == key:
@@ -230,7 +231,8 @@ def pair_for(controller: Side, plant: Side, e: Experiment, master: Master) -> Pa
         kept[1].discard()
     elif not _PAIRS:
         atexit.register(_free_pairs)
-    pair = Pair(controller, plant, e.interface, intermediate_inputs(prepare(controller, plant), order, master))
+    intermediate = intermediate_inputs(prepare(controller, plant), order, master, plant_order)
+    pair = Pair(controller, plant, e.interface, intermediate)
     _PAIRS[thread] = (key, pair)
     return pair
 
@@ -240,12 +242,14 @@ def fly(
     plant: FmuInstance,
     setup: Setup,
     e: Experiment,
-    intermediate: IntermediateCallback | None = None,
+    intermediate: Intermediates = (None, None),
     master: Master = Master.NATIVE,
 ) -> tuple[list[str], np.ndarray]:
     """One run in the runner's loop of the experiment's interface, by `master`."""
     if e.interface is Interface.CO_SIMULATION:
-        cs = CsExperiment(e.start, e.stop, e.step, e.output_interval, e.input_derivatives, master)
+        cs = CsExperiment(
+            e.start, e.stop, e.step, e.output_interval, e.input_derivatives, master, e.plant_input_derivatives
+        )
         return cosim_instances(ctrl, plant, setup, cs, intermediate=intermediate)
     return me_instances(
         ctrl, plant, setup, e.start, e.stop, e.output_interval, e.rtol, e.atol, e.method, e.max_step, master=master

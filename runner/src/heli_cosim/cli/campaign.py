@@ -83,7 +83,7 @@ def _run(args: argparse.Namespace, say: Callable[..., Any]) -> int:
     e = c.experiment
     cs = ""
     if e.interface is Interface.CO_SIMULATION:
-        cs = f", step {e.step:g} s, input derivatives {e.input_derivatives}"
+        cs = f", step {e.step:g} s, input derivatives {e.input_derivatives}, plant {e.plant_input_derivatives}"
     say(
         f"{args.campaign}: {c.n_runs} runs ({e.interface.value}, {e.start:g}-{e.stop:g} s{cs}), "
         f"varied: {', '.join(varied) or 'nothing'}"

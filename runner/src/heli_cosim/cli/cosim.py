@@ -83,6 +83,19 @@ def build_parser() -> argparse.ArgumentParser:
         "(intermediate update) (default: the highest both FMUs declare, the plant's maxOutputDerivativeOrder "
         "and the controller's canInterpolateInputs or providesIntermediateUpdate; 0: the inputs held over each step)",
     )
+    p.add_argument(
+        "--plant-input-derivatives",
+        type=int,
+        choices=range(MAX_INPUT_DERIVATIVES + 1),
+        default=None,
+        metavar="{0,1,2}",
+        help="co-simulation: hand the controller's output derivatives of orders 1..N (with its feedthrough along "
+        "the plant's, where it was not told them) to the plant as input derivatives each step, FMI 3.0: the "
+        "plant's inputs set extrapolated inside its steps (default: the highest both FMUs declare, the "
+        "controller's maxOutputDerivativeOrder and the plant's canInterpolateInputs or "
+        "providesIntermediateUpdate, and 0 with --input-derivatives 0, which holds both sides; 0: the plant's "
+        "inputs held over each step)",
+    )
     p.add_argument("--output-interval", type=float, default=0.01, help="recording interval [s] (default: %(default)s)")
     add_master(p)
     add_set(
@@ -119,7 +132,7 @@ def _fly(
     args: argparse.Namespace, say: Callable[..., None], exit_stack: contextlib.ExitStack,
     flown: list[FlownRun] | None = None,
 ) -> int:
-    from ..cosim import experiment_times, input_derivative_order, run_cosim
+    from ..cosim import experiment_times, input_derivative_order, plant_input_derivative_order, run_cosim
     from ..modelexchange import run_model_exchange
     from ..ssp import load_ssp, read_ssv
     from ..summary import kappa_f, summarize, to_markdown, write_csv, write_summary
@@ -168,6 +181,8 @@ def _fly(
     if interface is Interface.CO_SIMULATION:
         with option("--input-derivatives"):
             order = input_derivative_order(setup, args.input_derivatives)
+        with option("--plant-input-derivatives"):
+            plant_order = plant_input_derivative_order(setup, args.plant_input_derivatives, controller_order=order)
         if controller.fmi_version is FmiVersion.FMI3 and args.input_derivatives is None and order == 0:
             say(
                 "note: the controller is FMI 3.0 without intermediate update (FMI 3.0 has no input derivatives): "
@@ -176,17 +191,29 @@ def _fly(
         say(
             f"co-simulation {start:g}..{stop:g} s, step {step:g} s, input derivatives {order}"
             f"{'' if args.input_derivatives is not None else ' (the highest both FMUs declare)'}"
+            f", plant input derivatives {plant_order}"
+            f"{'' if args.plant_input_derivatives is not None else ' (the highest both FMUs declare)'}"
             f", output every {args.output_interval:g} s"
         )
         with option("--master", about="master"):
             names, data = run_cosim(
                 controller, plant, stop, step, args.output_interval, start_time=start, progress=progress,
                 setup=setup, logging_on=args.fmi_logging, input_derivatives=order, master=Master(args.master),
+                plant_input_derivatives=plant_order,
             )
-        meta: dict[str, Any] = {"interface": interface.value, "step": step, "input_derivatives": order}
+        meta: dict[str, Any] = {
+            "interface": interface.value,
+            "step": step,
+            "input_derivatives": order,
+            "plant_input_derivatives": plant_order,
+        }
     else:
-        if args.input_derivatives is not None:
-            raise RunnerError("--input-derivatives applies to --interface co-simulation only")
+        for flag, given in (
+            ("--input-derivatives", args.input_derivatives),
+            ("--plant-input-derivatives", args.plant_input_derivatives),
+        ):
+            if given is not None:
+                raise RunnerError(f"{flag} applies to --interface co-simulation only")
         say(
             f"model exchange {start:g}..{stop:g} s, {args.method} rtol {args.rtol:g} atol {args.atol:g}"
             f"{'' if math.isinf(args.max_step) else f' max_step {args.max_step:g}'}"
