@@ -1,10 +1,12 @@
 """How closely Co-Simulation follows the continuous path, by communication
-step, with the controller's inputs held over each step (input derivatives 0)
-and extrapolated from the plant's output derivatives (1, 2: as far as both
-FMUs declare): the largest share of the tolerance 5 cm + 3 % of ||p_e|| that
-||p_CS - p_ME|| takes at the 15 probe times of heli_cosim.agreement, against
-Model Exchange at RK45 rtol = atol = 1e-8. Prints the Markdown table of
-docs/step_size.md.
+step and by which direction of the coupling carries derivatives: the inputs
+held over each step; the controller's inputs extrapolated from the plant's
+output derivatives (`--input-derivatives 1`); the plant's inputs from the
+controller's (`--plant-input-derivatives 1`); both. For each, the largest
+share of the tolerance 5 cm + 3 % of ||p_e|| that ||p_CS - p_ME|| takes at
+the 15 probe times of heli_cosim.agreement, against Model Exchange at RK45
+rtol = atol = 1e-8, and the peak ||e_R|| after 1 s (Model Exchange's in the
+table's head). Prints the Markdown tables of docs/step_size.md.
 
     .venv/bin/python scripts/step_size.py [--controller dist/HeliController.fmu] [--plant dist/HeliPlant.fmu]
         [--steps 0.001 0.002 0.005 0.01 0.02]
@@ -16,12 +18,27 @@ import argparse
 import time
 from pathlib import Path
 
+import numpy as np
+
 import heli_cosim
-from heli_cosim.agreement import cosim_agreement
-from heli_cosim.cosim import input_derivative_order
-from heli_cosim.setup import prepare
+from heli_cosim.agreement import agreement
+from heli_cosim.cosim import run_cosim
 
 ROOT = Path(__file__).resolve().parent.parent
+
+#: (column head, controller input derivatives, plant input derivatives)
+MODES = (
+    ("held", 0, 0),
+    ("controller inputs", 1, 0),
+    ("plant inputs", 0, 1),
+    ("both", 1, 1),
+)
+
+
+def peak_attitude_error(names: list[str], data: np.ndarray, after: float = 1.0) -> float:
+    """The largest ||e_R|| recorded from `after` on."""
+    t, e = data[:, names.index("t")], data[:, names.index("e_R_norm")]
+    return float(np.max(e[t >= after]))
 
 
 def main() -> None:
@@ -30,21 +47,29 @@ def main() -> None:
     ap.add_argument("--plant", default=str(ROOT / "dist/HeliPlant.fmu"))
     ap.add_argument("--steps", type=float, nargs="+", default=[0.001, 0.002, 0.005, 0.01, 0.02])
     args = ap.parse_args()
-    highest = input_derivative_order(prepare(args.controller, args.plant))
     t0 = time.perf_counter()
     reference = heli_cosim.run_model_exchange(
         args.controller, args.plant, stop_time=60.0, output_interval=0.01, rtol=1e-8, atol=1e-8
     )
-    print(f"reference: Model Exchange, RK45 rtol = atol = 1e-8 ({time.perf_counter() - t0:.1f} s)\n")
-    orders = range(highest + 1)
-    head = ["input derivatives 0 (held)"] + [f"input derivatives {k}" for k in orders if k]
+    print(
+        f"reference: Model Exchange, RK45 rtol = atol = 1e-8 ({time.perf_counter() - t0:.1f} s), "
+        f"peak ||e_R|| after 1 s {peak_attitude_error(*reference):.4f}\n"
+    )
+    head = [m[0] for m in MODES]
     print("| step | " + " | ".join(head) + " |")
     print("| --- |" + " --- |" * len(head))
     for step in args.steps:
         cells = []
-        for k in orders:
-            share, t, distance = cosim_agreement(args.controller, args.plant, reference, step, k).worst
-            cells.append(f"{share:.2f} ({distance * 100:.3g} cm at {t:g} s)")
+        for _, order, plant_order in MODES:
+            # every probe time is a whole second, so a recorded point of every step that divides 0.01 s or 1 s
+            interval = step if step > 0.01 else 0.01
+            names, data = run_cosim(
+                args.controller, args.plant, step=step, output_interval=interval,
+                input_derivatives=order, plant_input_derivatives=plant_order,
+            )  # fmt: skip
+            share, t, distance = agreement(names, data, *reference).worst
+            e_r = peak_attitude_error(names, data)
+            cells.append(f"{share:.2f} ({distance * 100:.3g} cm at {t:g} s); e_R {e_r:.4f}")
         print(f"| {step * 1000:g} ms | " + " | ".join(cells) + " |")
 
 
