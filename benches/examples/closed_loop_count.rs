@@ -1,0 +1,49 @@
+//! One untimed run of the benchmarks' closed loop (`closed_loop`,
+//! `closed_loop_ab`: FMI 2.0, 1 kHz, the libraries in `HELI_LIB_DIR`), for
+//! counting instructions a step under callgrind:
+//!
+//! ```sh
+//! cargo build --release -p benches --example closed_loop_count
+//! valgrind --tool=callgrind --toggle-collect=fmi2GetReal --toggle-collect=fmi2SetReal \
+//!     --toggle-collect=fmi2DoStep target/release/examples/closed_loop_count [--stop 60]
+//! ```
+//!
+//! The count collected, over the steps printed, is what the FMUs cost a
+//! step (both FMUs' GetReal, SetReal and DoStep, nothing of the master).
+//! `--hash` reads the plant's position after every step as well and prints
+//! an FNV-1a hash of the bits of all of them: two builds that print the
+//! same hash flew the same trajectory.
+
+use benches::{controller_path, plant_path, ClosedLoop, Fmu, STEP};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let stop: f64 = args
+        .iter()
+        .position(|a| a == "--stop")
+        .and_then(|i| args.get(i + 1))
+        .map_or(60.0, |s| s.parse().expect("--stop <seconds>"));
+    let controller = Fmu::load(&controller_path());
+    let plant = Fmu::load(&plant_path());
+    let mut lp = ClosedLoop::new(&controller, &plant, stop);
+    let n = (stop / STEP).round() as u64;
+    if args.iter().any(|a| a == "--hash") {
+        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+        for _ in 0..n {
+            lp.steps(1);
+            for x in lp.position() {
+                for b in x.to_bits().to_le_bytes() {
+                    hash = (hash ^ u64::from(b)).wrapping_mul(0x100_0000_01b3);
+                }
+            }
+        }
+        println!("{n} steps, positions hash {hash:016x}");
+    } else {
+        lp.steps(n);
+    }
+    let p = lp.position();
+    println!(
+        "{n} steps, final p = ({:.4}, {:.4}, {:.4})",
+        p[0], p[1], p[2]
+    );
+}
