@@ -241,6 +241,39 @@ pub struct Controller {
     /// Until the first step the filter sits at rest on the current U
     /// (x₁(0) = U(0), x₂(0) = 0 with U(0) from the inputs at the start time).
     pub filter_armed: bool,
+    /// The paper's reference where the last substep ended, for the outputs
+    /// at that time.
+    #[serde(skip)]
+    end_reference: ReferenceMemo,
+}
+
+/// The paper's reference at one time and branch, as [`paper_reference`]
+/// gave it: the last RK4 stage of a step evaluates it at the step's end,
+/// where the outputs of the next communication point need it again. A
+/// cache of a function of the key alone, so no part of what a controller
+/// is: any two are equal, and a deserialised controller starts without.
+///
+/// [`paper_reference`]: trajectory::paper_reference
+#[derive(Clone, Copy, Debug, Default)]
+struct ReferenceMemo(Option<(u64, bool, RefPoint)>);
+
+impl ReferenceMemo {
+    /// The point at `t` on the branch `figure_eight`, if it is the one kept.
+    #[inline(always)]
+    fn get(&self, t: f64, figure_eight: bool) -> Option<RefPoint> {
+        match self.0 {
+            Some((bits, eight, point)) if bits == t.to_bits() && eight == figure_eight => {
+                Some(point)
+            }
+            _ => None,
+        }
+    }
+}
+
+impl PartialEq for ReferenceMemo {
+    fn eq(&self, _: &ReferenceMemo) -> bool {
+        true
+    }
 }
 
 impl Controller {
@@ -251,6 +284,7 @@ impl Controller {
             state: ControllerState::default(),
             figure_eight: false,
             filter_armed: false,
+            end_reference: ReferenceMemo::default(),
         };
         c.handle_events(t0);
         Ok(c)
@@ -263,6 +297,28 @@ impl Controller {
             ReferenceKind::External => *external,
             ReferenceKind::PaperFigureEight => trajectory::paper_reference(t, self.figure_eight),
             ReferenceKind::Hover => trajectory::hover_reference(self.params.p_hover),
+        }
+    }
+
+    /// [`Controller::reference_at`] in `f64`: the paper's from the memo when
+    /// it holds the point of this time and branch.
+    #[inline(always)]
+    fn reference(&self, t: f64, external: &RefPoint) -> RefPoint {
+        let memo = match self.params.reference {
+            ReferenceKind::PaperFigureEight => self.end_reference.get(t, self.figure_eight),
+            _ => None,
+        };
+        memo.unwrap_or_else(|| self.reference_at(t, external))
+    }
+
+    /// Keep the paper's reference at `t` in the memo (a substep's end).
+    #[inline(always)]
+    fn remember_reference(&mut self, t: f64, external: &RefPoint) {
+        if self.params.reference == ReferenceKind::PaperFigureEight
+            && self.end_reference.get(t, self.figure_eight).is_none()
+        {
+            let point = self.reference_at(t, external);
+            self.end_reference = ReferenceMemo(Some((t.to_bits(), self.figure_eight, point)));
         }
     }
 
@@ -303,12 +359,10 @@ impl Controller {
     #[inline(always)]
     fn kinematics<T: Real>(
         &self,
-        t: T,
+        reference: RefPoint<T>,
         x: &ControllerState<T>,
         meas: &Measurement<T>,
-        external: &RefPoint<T>,
     ) -> Result<Kinematics<T>, HeliError> {
-        let reference = self.reference_at(t, external);
         let tracking = self.tracking(&reference, meas);
         self.kinematics_at(reference, &tracking, x, meas, true)
     }
@@ -422,7 +476,7 @@ impl Controller {
         if !is_rotation(&meas.r) {
             return self.evaluate_projected(t, meas, external);
         }
-        self.law(t, &self.state, meas, external)
+        self.law(self.reference(t, external), &self.state, meas)
     }
 
     /// [`Controller::evaluate`] with every input, state and the time moving
@@ -452,22 +506,22 @@ impl Controller {
         let r = so3::nearest_rotation_along(&meas.r, &rotation).ok_or(HeliError::NotProper {
             determinant: value.determinant(),
         })?;
-        let mut out = self.law(t, x, &Measurement { r, ..*meas }, external)?;
+        let reference = self.reference_at(t, external);
+        let mut out = self.law(reference, x, &Measurement { r, ..*meas })?;
         out.projected_defect = defect;
         Ok(out)
     }
 
-    /// The full law at `t` from the internal state `x` (the measured R a
-    /// rotation).
+    /// The full law on the reference point `reference` from the internal
+    /// state `x` (the measured R a rotation).
     #[inline(always)]
     fn law<T: Real>(
         &self,
-        t: T,
+        reference: RefPoint<T>,
         x: &ControllerState<T>,
         meas: &Measurement<T>,
-        external: &RefPoint<T>,
     ) -> Result<ControlOutput<T>, HeliError> {
-        let k = self.kinematics(t, x, meas, external)?;
+        let k = self.kinematics(reference, x, meas)?;
         let gains = &self.params.gains;
         let alpha_r_dot = virtual_control_rate(gains.k_r, &k.err, &k.omega_e);
         let tau_c = attitude_loop(&AttitudeLoopInput {
@@ -645,11 +699,15 @@ impl Stepper for ControllerStepper<'_> {
     type Error = HeliError;
 
     fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
+        // The end's reference is kept: the outputs at the end need it again.
+        let t_end = t + dt;
+        self.controller.remember_reference(t_end, self.external);
         let c = &*self.controller;
         // RK4 evaluates at t, t + dt/2 (twice) and t + dt with the
         // measurement held: the two mid stages share the reference point and
         // the σ̂-free position terms (9 of the 12 tanh of a stage), computed
-        // here once. `t_mid` is the integrator's own t + dt/2, to the bit.
+        // here once. `t_mid` and `t_end` are the integrator's own t + dt/2
+        // and t + dt, to the bit.
         let t_mid = t + 0.5 * dt;
         let mid = c.tracking(&c.reference_at(t_mid, self.external), self.meas);
         let rate = |ts: f64, y: &ControllerState| {
@@ -657,7 +715,7 @@ impl Stepper for ControllerStepper<'_> {
             let tracking = if ts == t_mid {
                 &mid
             } else {
-                other = c.tracking(&c.reference_at(ts, self.external), self.meas);
+                other = c.tracking(&c.reference(ts, self.external), self.meas);
                 &other
             };
             c.state_rate_at(tracking, y, self.meas)
@@ -921,5 +979,57 @@ mod tests {
         let mut bad = ControllerParams::default();
         bad.body.m = -1.0;
         assert!(Controller::new(bad, 0.0).is_err());
+    }
+
+    #[test]
+    fn the_outputs_after_a_step_are_those_without_the_kept_reference() {
+        // Steps of 2⁻¹⁰ s and 2.5·2⁻¹⁰ s (three substeps), exact in
+        // binary, so that one ends at the switch to the figure-eight at 10 s
+        // itself, on a moving measurement: after each, the outputs read the
+        // end's reference from the memo (except at the switch, whose branch
+        // differs), and they are those of the same controller without it,
+        // to the bit.
+        let plant = Plant::new(PlantParams::default(), 0.0).unwrap();
+        let external = RefPoint::default();
+        let step = 1.0 / 1024.0;
+        let mut t = LIFT_END - 4.0 * step;
+        let mut c = Controller::new(ControllerParams::default(), t).unwrap();
+        let mut hits = 0;
+        for k in 0..20 {
+            let h = if k < 4 || k % 2 == 0 {
+                step
+            } else {
+                2.5 * step
+            };
+            let meas = Measurement {
+                p: plant.state.p + Vector3::new(0.01, -0.02, 0.03) * k as f64,
+                v: Vector3::new(0.1, 0.0, -0.1) * (k as f64).sin(),
+                r: plant.state.r,
+                omega: Vector3::new(0.0, 0.02, -0.01) * k as f64,
+            };
+            c.do_step(t, h, &meas, &external).unwrap();
+            t += h;
+            assert_eq!(c.figure_eight, t >= LIFT_END);
+            hits += usize::from(c.end_reference.get(t, c.figure_eight).is_some());
+            let without = Controller {
+                end_reference: ReferenceMemo::default(),
+                ..c.clone()
+            };
+            let (kept, fresh) = (
+                c.evaluate(t, &meas, &external).unwrap(),
+                without.evaluate(t, &meas, &external).unwrap(),
+            );
+            assert_eq!(kept, fresh, "after the step to {t}");
+            assert_eq!(
+                kept.t_t.to_bits(),
+                fresh.t_t.to_bits(),
+                "after the step to {t}"
+            );
+        }
+        assert!(c.figure_eight);
+        assert!(
+            hits >= 18,
+            "the memo held the end's point {hits} times in 20"
+        );
     }
 }
