@@ -35,8 +35,19 @@ pub trait IntermediateUpdate {
 pub struct IntermediateLink {
     update: Box<dyn IntermediateUpdate>,
     required: Vec<ValueReference>,
-    /// The values of one callback; kept so that a step allocates nothing.
-    pending: Vec<(ValueReference, f64)>,
+    /// No required variable has a min or a max: a set of all of them, in
+    /// their order, needs its values checked finite only.
+    unbounded: bool,
+    /// What one callback sets; kept so that a step allocates nothing.
+    pending: Pending,
+}
+
+/// The value references and values the master set in one callback, in
+/// the order given.
+#[derive(Default)]
+struct Pending {
+    vrs: Vec<ValueReference>,
+    values: Vec<f64>,
 }
 
 impl IntermediateLink {
@@ -54,9 +65,12 @@ impl IntermediateLink {
                 M::INFO.model_identifier
             ));
         }
+        let mut unbounded = true;
         for &vr in required {
             match table::find::<M>(vr) {
-                Some(v) if v.causality == Causality::Input && v.var_type == VarType::Real => {}
+                Some(v) if v.causality == Causality::Input && v.var_type == VarType::Real => {
+                    unbounded &= v.min.is_none() && v.max.is_none();
+                }
                 Some(v) => {
                     return Err(format!(
                         "{f}: requiredIntermediateVariables: '{}' (vr {vr}) is not an \
@@ -73,7 +87,11 @@ impl IntermediateLink {
         }
         Ok(IntermediateLink {
             update,
-            pending: Vec::with_capacity(required.len()),
+            unbounded,
+            pending: Pending {
+                vrs: Vec::with_capacity(required.len()),
+                values: Vec::with_capacity(required.len()),
+            },
             required: required.to_vec(),
         })
     }
@@ -90,7 +108,9 @@ pub struct Session<'a> {
     /// The instance (its address: the handle the master holds).
     handle: *const (),
     required: &'a [ValueReference],
-    pending: RefCell<Vec<(ValueReference, f64)>>,
+    /// See [`IntermediateLink`].
+    unbounded: bool,
+    pending: RefCell<Pending>,
     /// Messages of refused calls, logged when the callback returns.
     refused: RefCell<Vec<String>>,
     /// The session of a step running further out on this thread (a master
@@ -163,30 +183,56 @@ impl Session<'_> {
     /// among the required ones, each value finite and within min/max; a
     /// refused call changes nothing.
     pub fn set_reals<M: Model>(&self, f: &str, vrs: &[ValueReference], values: &[f64]) -> Status {
+        // The master's usual set: every required variable in their order,
+        // none with a min or max; else each value reference looked up.
+        let all_required = self.unbounded
+            && vrs.len() == self.required.len()
+            && vrs
+                .iter()
+                .zip(self.required)
+                .fold(true, |same, (a, b)| same & (a == b));
+        if !(all_required && values.iter().fold(true, |ok, x| ok & x.is_finite())) {
+            if let Err(refused) = self.check_each::<M>(f, vrs, values) {
+                return refused;
+            }
+        }
+        let n = vrs.len().min(values.len());
+        let mut pending = self.pending.borrow_mut();
+        pending.vrs.extend_from_slice(&vrs[..n]);
+        pending.values.extend_from_slice(&values[..n]);
+        OK
+    }
+
+    /// The checks of [`Session::set_reals`] value by value.
+    #[cold]
+    #[inline(never)]
+    fn check_each<M: Model>(
+        &self,
+        f: &str,
+        vrs: &[ValueReference],
+        values: &[f64],
+    ) -> Result<(), Status> {
         for (&vr, &x) in vrs.iter().zip(values) {
             if !self.required.contains(&vr) {
-                return self.refuse(format!(
+                return Err(self.refuse(format!(
                     "{f}: value reference {vr} is not among the requiredIntermediateVariables: \
                      it cannot be set in Intermediate Update Mode"
-                ));
+                )));
             }
             let Some(v) = table::find::<M>(vr) else {
-                return self.refuse(format!("{f}: unknown value reference {vr}"));
+                return Err(self.refuse(format!("{f}: unknown value reference {vr}")));
             };
             let in_range =
                 x.is_finite() && !v.min.is_some_and(|lo| x < lo) && !v.max.is_some_and(|hi| x > hi);
             if !in_range {
-                return self.refuse(format!(
+                return Err(self.refuse(format!(
                     "{f}: value {x} for '{}' (vr {vr}) is not finite or outside its range \
                      (Intermediate Update Mode)",
                     v.name
-                ));
+                )));
             }
         }
-        self.pending
-            .borrow_mut()
-            .extend(vrs.iter().copied().zip(values.iter().copied()));
-        OK
+        Ok(())
     }
 
     /// Any other call on the instance while its step runs.
@@ -213,11 +259,13 @@ struct Source<'s, 'a> {
 }
 
 impl InputSource for Source<'_, '_> {
-    fn inputs_at(&mut self, time: f64, apply: &mut dyn FnMut(ValueReference, f64)) {
+    fn inputs_at(&mut self, time: f64, apply: &mut dyn FnMut(&[ValueReference], &[f64])) {
         self.update.request_inputs(time);
-        for (vr, x) in self.session.pending.borrow_mut().drain(..) {
-            apply(vr, x);
-        }
+        let mut pending = self.session.pending.borrow_mut();
+        apply(&pending.vrs, &pending.values);
+        pending.vrs.clear();
+        pending.values.clear();
+        drop(pending);
         for message in self.session.refused.borrow_mut().drain(..) {
             self.log.error(format_args!("{message}"));
         }
@@ -237,11 +285,13 @@ pub fn step<M: Model>(
     let IntermediateLink {
         update,
         required,
+        unbounded,
         pending,
     } = link;
     let mut session = Session {
         handle,
         required,
+        unbounded: *unbounded,
         pending: RefCell::new(std::mem::take(pending)),
         refused: RefCell::new(Vec::new()),
         outer: ptr::null(),
@@ -258,7 +308,8 @@ pub fn step<M: Model>(
         result
     };
     let mut buffer = session.pending.into_inner();
-    buffer.clear();
+    buffer.vrs.clear();
+    buffer.values.clear();
     *pending = buffer;
     result
 }

@@ -323,9 +323,9 @@ pub enum ModelMessage {
 /// ([`Model::do_step_intermediate`]): the master, asked through the FMI
 /// version's callback.
 pub trait InputSource {
-    /// The inputs at `time`: `apply(vr, value)` for each Real input the
-    /// master gave anew (the others keep their values).
-    fn inputs_at(&mut self, time: f64, apply: &mut dyn FnMut(ValueReference, f64));
+    /// The inputs at `time`: `apply(vrs, values)` of the Real inputs the
+    /// master gave anew, in the order given (the others keep their values).
+    fn inputs_at(&mut self, time: f64, apply: &mut dyn FnMut(&[ValueReference], &[f64]));
 }
 
 /// Spread the seed of a directional-derivative request over the knowns, for

@@ -286,6 +286,15 @@ pub struct Inputs {
 /// The inputs as set, in row order (`inputs::index`): a set is one store.
 type InputValues = [f64; inputs::COUNT];
 
+/// The inputs a step has asked the master for at the last two times
+/// (FMI 3.0 Intermediate Update Mode).
+struct Asked {
+    times: [f64; 2],
+    values: [InputValues; 2],
+    /// which of the two came last
+    latest: usize,
+}
+
 /// The inputs `values` give.
 fn inputs_of(values: &InputValues) -> Inputs {
     let mut u = Inputs::default();
@@ -684,31 +693,44 @@ impl Model for ControllerModel {
         // increasing order: the stages of a substep share their middle, and
         // a substep starts where the last ended (the stepper asks for the
         // middle first), so the last two answers are kept.
-        let asked = RefCell::new([(t, self.inputs); 2]); // [latest, previous]
+        let asked = RefCell::new(Asked {
+            times: [t; 2],
+            values: [self.inputs; 2],
+            latest: 0,
+        });
         let source = RefCell::new(source);
         let stepped = self.controller.do_step_varying(t, h, |s| {
             let time = t + s;
             let mut asked = asked.borrow_mut();
-            let near = |(at, _): &(f64, InputValues)| (time - at).abs() <= time_eps(time);
-            let values = match asked.iter().find(|a| near(a)) {
-                Some((_, values)) => *values,
-                None => {
-                    let mut values = asked[0].1;
-                    source.borrow_mut().inputs_at(time, &mut |vr, x| {
+            let near = |at: f64| (time - at).abs() <= time_eps(time);
+            let (latest, previous) = (asked.latest, 1 - asked.latest);
+            let slot = if near(asked.times[latest]) {
+                latest
+            } else if near(asked.times[previous]) {
+                previous
+            } else {
+                // The previous answer gives way; the master's values are
+                // set on the latest.
+                asked.values[previous] = asked.values[latest];
+                let values = &mut asked.values[previous];
+                source.borrow_mut().inputs_at(time, &mut |vrs, given| {
+                    for (&vr, &x) in vrs.iter().zip(given) {
                         if let Some(i) = inputs::index(vr) {
                             values[i] = x;
                         }
-                    });
-                    *asked = [(time, values), asked[0]];
-                    values
-                }
+                    }
+                });
+                asked.times[previous] = time;
+                asked.latest = previous;
+                previous
             };
-            let u = inputs_of(&values);
+            let u = inputs_of(&asked.values[slot]);
             (u.meas, u.external)
         });
         stepped.map_err(ModelError::from_display)?;
         // The values set last remain the inputs (FMI 3.0).
-        self.inputs = asked.into_inner()[0].1;
+        let asked = asked.into_inner();
+        self.inputs = asked.values[asked.latest];
         self.time = t + h;
         self.outputs = None;
         self.measuring = true;

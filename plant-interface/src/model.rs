@@ -394,9 +394,11 @@ where
         // order; the values set last remain the inputs.
         let mut stages =
             Stages::<F::Physics, _>::new(*self.plant.params(), self.inputs, t, |ts, u| {
-                source.inputs_at(ts, &mut |vr, x| {
-                    if let Some(slot) = Self::input_slot(u, vr) {
-                        *slot = x;
+                source.inputs_at(ts, &mut |vrs, given| {
+                    for (&vr, &x) in vrs.iter().zip(given) {
+                        if let Some(slot) = Self::input_slot(u, vr) {
+                            *slot = x;
+                        }
                     }
                 })
             });
