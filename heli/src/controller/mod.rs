@@ -313,11 +313,11 @@ impl Controller {
 
     /// Keep the paper's reference at `t` in the memo (a substep's end).
     #[inline(always)]
-    fn remember_reference(&mut self, t: f64, external: &RefPoint) {
+    fn remember_reference(&mut self, t: f64) {
         if self.params.reference == ReferenceKind::PaperFigureEight
             && self.end_reference.get(t, self.figure_eight).is_none()
         {
-            let point = self.reference_at(t, external);
+            let point = trajectory::paper_reference(t, self.figure_eight);
             self.end_reference = ReferenceMemo(Some((t.to_bits(), self.figure_eight, point)));
         }
     }
@@ -609,6 +609,7 @@ impl Controller {
         let max_step = self.params.solver_step;
         let mut stepper = ControllerStepper {
             controller: self,
+            step_end: t + h,
             meas,
             external,
             first_rate: rate_at_t.copied(),
@@ -640,6 +641,7 @@ impl Controller {
         let max_step = self.params.solver_step;
         let mut stepper = VaryingStepper {
             controller: self,
+            step_end: t + h,
             t0: t,
             inputs,
         };
@@ -689,6 +691,8 @@ impl Controller {
 
 struct ControllerStepper<'a> {
     controller: &'a mut Controller,
+    /// t + h of the step, as [`integrator::advance`] ends it
+    step_end: f64,
     meas: &'a Measurement,
     external: &'a RefPoint,
     /// the rate at the start of the step, used by the first substep
@@ -699,15 +703,16 @@ impl Stepper for ControllerStepper<'_> {
     type Error = HeliError;
 
     fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
-        // The end's reference is kept: the outputs at the end need it again.
-        let t_end = t + dt;
-        self.controller.remember_reference(t_end, self.external);
+        // The step's end: its reference is kept for the outputs there.
+        if t + dt == self.step_end {
+            self.controller.remember_reference(self.step_end);
+        }
         let c = &*self.controller;
         // RK4 evaluates at t, t + dt/2 (twice) and t + dt with the
         // measurement held: the two mid stages share the reference point and
         // the σ̂-free position terms (9 of the 12 tanh of a stage), computed
-        // here once. `t_mid` and `t_end` are the integrator's own t + dt/2
-        // and t + dt, to the bit.
+        // here once. `t_mid` is the integrator's own t + dt/2, to the bit
+        // (as t + dt is the last stage's).
         let t_mid = t + 0.5 * dt;
         let mid = c.tracking(&c.reference_at(t_mid, self.external), self.meas);
         let rate = |ts: f64, y: &ControllerState| {
@@ -751,6 +756,8 @@ fn usable(meas: Measurement) -> Result<Measurement, HeliError> {
 /// inputs at its own time.
 struct VaryingStepper<'a, F> {
     controller: &'a mut Controller,
+    /// t + h of the step, as [`integrator::advance`] ends it
+    step_end: f64,
     /// the start of the communication step, where `inputs(0)` applies
     t0: f64,
     inputs: F,
@@ -760,11 +767,15 @@ impl<F: Fn(f64) -> (Measurement, RefPoint)> Stepper for VaryingStepper<'_, F> {
     type Error = HeliError;
 
     fn substep(&mut self, t: f64, dt: f64) -> Result<(), HeliError> {
+        // The step's end: its reference is kept, as in the held case.
+        if t + dt == self.step_end {
+            self.controller.remember_reference(self.step_end);
+        }
         let c = &*self.controller;
         let stage = |ts: f64| -> Result<(Measurement, PositionTracking), HeliError> {
             let (meas, external) = (self.inputs)(ts - self.t0);
             let meas = usable(meas)?;
-            let tracking = c.tracking(&c.reference_at(ts, &external), &meas);
+            let tracking = c.tracking(&c.reference(ts, &external), &meas);
             Ok((meas, tracking))
         };
         // The two mid stages share their inputs, as in the held case.
