@@ -44,7 +44,14 @@ import time
 from pathlib import Path
 from typing import Any
 
-from heli_cosim.cosim import CsExperiment, CsLoop, Master, input_derivative_order, intermediate_inputs
+from heli_cosim.cosim import (
+    CsExperiment,
+    CsLoop,
+    Master,
+    input_derivative_order,
+    intermediate_inputs,
+    plant_input_derivative_order,
+)
 from heli_cosim.fmi import FmiVersion, FmuInstance, Interface
 from heli_cosim.instances import instance_pair
 from heli_cosim.setup import Setup, prepare
@@ -99,19 +106,23 @@ def spread(xs: list[float], scale: float = 1e3, digits: int = 1) -> str:
 
 class Flight:
     """A pair instantiated for `master` and its loop, ready to run in pieces;
-    with `stand_in`, on FMUs whose hot functions return at once."""
+    the plant's inputs extrapolated to `plant_order` (None: as heli-cosim
+    chooses, held with the controller's); with `stand_in`, on FMUs whose hot
+    functions return at once."""
 
     def __init__(
-        self, setup: Setup, step: float, stop: float, order: int, master: Master, stand_in: ReturnsAtOnce | None = None
+        self, setup: Setup, step: float, stop: float, order: int, master: Master, stand_in: ReturnsAtOnce | None = None,
+        plant_order: int | None = None,
     ):
-        self.intermediate = intermediate_inputs(setup, order, master)  # (controller's, plant's)
+        plant = plant_input_derivative_order(setup, plant_order, controller_order=order)
+        self.intermediate = intermediate_inputs(setup, order, master, plant)  # (controller's, plant's)
         self._pair = instance_pair(setup, Interface.CO_SIMULATION, False, self.intermediate)
         self.ctrl, self.plant = self._pair.__enter__()
         if stand_in is not None:
             stand_in.stand_in_for(self.ctrl)
             stand_in.stand_in_for(self.plant)
         self.loop = CsLoop(
-            self.ctrl, self.plant, setup, CsExperiment(0.0, stop, step, 0.01, order, master),
+            self.ctrl, self.plant, setup, CsExperiment(0.0, stop, step, 0.01, order, master, plant),
             intermediate=self.intermediate,
         )
 
@@ -193,30 +204,33 @@ def bench_intermediate(runs: int, stop: float) -> None:
     order = input_derivative_order(setup)
     print(f"## FMI 3.0 pair at 10 ms, {stop:g} s: the intermediate update (input extrapolation {order}) against the "
           f"inputs held, interleaved in slices of {SLICE} steps ({runs} runs; ms per run)\n")
-    print("| master | intermediate update | held | ratio of totals | slice pairs: median (quartiles) |")
-    print("| --- | --- | --- | --- | --- |")
+    print("| master | intermediate update of | intermediate update | held | ratio of totals "
+          "| slice pairs: median (quartiles) |")
+    print("| --- | --- | --- | --- | --- | --- |")
+    # both FMUs' inputs (heli-cosim's default), and the controller's alone
     for master in Master:
-        totals: list[list[float]] = [[], []]
-        ratios: list[float] = []
-        for _ in range(runs):
-            flights = [Flight(setup, 0.01, stop, o, master) for o in (order, 0)]
-            try:
-                t, r = interleaved(flights)
-            finally:
-                for f in flights:
-                    f.close()
-            totals[0].append(t[0])
-            totals[1].append(t[1])
-            ratios += r
-        q = statistics.quantiles(ratios, n=4) if len(ratios) > 1 else [ratios[0]] * 3
-        print(f"| {master.value} | {spread(totals[0])} | {spread(totals[1])} "
-              f"| **{sum(totals[0]) / sum(totals[1]):.2f}** | {median(ratios):.2f} ({q[0]:.2f}–{q[2]:.2f}) |")
+        for plant_order, which in ((None, "both"), (0, "the controller")):
+            totals: list[list[float]] = [[], []]
+            ratios: list[float] = []
+            for _ in range(runs):
+                flights = [Flight(setup, 0.01, stop, o, master, plant_order=plant_order) for o in (order, 0)]
+                try:
+                    t, r = interleaved(flights)
+                finally:
+                    for f in flights:
+                        f.close()
+                totals[0].append(t[0])
+                totals[1].append(t[1])
+                ratios += r
+            q = statistics.quantiles(ratios, n=4) if len(ratios) > 1 else [ratios[0]] * 3
+            print(f"| {master.value} | {which} | {spread(totals[0])} | {spread(totals[1])} "
+                  f"| **{sum(totals[0]) / sum(totals[1]):.2f}** | {median(ratios):.2f} ({q[0]:.2f}–{q[2]:.2f}) |")
     # the FMUs alone: every callback answered with the inputs of the communication point (the same sets)
     pairs = [floor("--version", 3, "--step", 0.01, "--stop", stop, "--every", 1, "--order", order,
                    "--against-order", 0) for _ in range(runs)]
     alone = [[float(p[1]) / 1e3 for p in pairs], [float(p[5]) / 1e3 for p in pairs]]
-    print(f"| floor: the FMUs alone, the same calls (the callbacks set the inputs held) | {spread(alone[0])} "
-          f"| {spread(alone[1])} | **{sum(alone[0]) / sum(alone[1]):.2f}** | |")
+    print(f"| floor: the FMUs alone, the same calls (the callbacks set the inputs held) | the controller "
+          f"| {spread(alone[0])} | {spread(alone[1])} | **{sum(alone[0]) / sum(alone[1]):.2f}** | |")
     print()
 
 

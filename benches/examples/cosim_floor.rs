@@ -8,15 +8,22 @@
 //! derivatives (FMI 2.0), or (FMI 3.0, `--order 1`) read, and the
 //! controller's intermediate-update callbacks answered by setting its inputs
 //! to their values at the communication point (the same set calls, without
-//! the extrapolation); then doStep of the controller and of the plant. The
-//! initialisation is the loop's too (one exchange in initialization mode).
+//! the extrapolation); with `--plant-order 1` as well (and `--order 1`, as
+//! heli-cosim holds both sides when it holds the controller's), the
+//! controller's output derivatives of the actuators read and set as the
+//! plant's input derivatives (FMI 2.0), or (FMI 3.0) read with the
+//! controller's feedthrough along the measurement's rates (the plant's
+//! output derivatives read again, the controller's directional derivative),
+//! and the plant's callbacks answered likewise; then doStep of the
+//! controller and of the plant. The initialisation is the loop's too (one
+//! exchange in initialization mode).
 //!
 //! `benches/cosim_loop.py` runs it beside heli-cosim's loop in one sitting:
 //!
 //! ```sh
 //! cargo build --release -p benches --example cosim_floor
 //! target/release/examples/cosim_floor [--version 2|3] [--step 0.001] [--stop 60] [--order 0|1] [--every 10] \\
-//!     [--runs 1] [--against-order 0|1]
+//!     [--plant-order 0|1] [--runs 1] [--against-order 0|1]
 //! ```
 //!
 //! Prints one line per run: `floor_ms <wall time of the stepping> p_z <final p_z>`.
@@ -114,6 +121,18 @@ impl Link {
     }
 }
 
+/// An intermediate-update callback that sets `link`'s inputs to the values
+/// at the communication point.
+fn answer(link: &Link) -> impl FnMut(IntermediateUpdate, &RawInstance<'_>) + '_ {
+    let (required, held) = (&link.inputs, &link.values);
+    move |update, inst| {
+        if update.set_requested {
+            let set = inst.set_real_raw(Some(required), required.len(), Some(held));
+            ok(set, "intermediate set");
+        }
+    }
+}
+
 fn arg(args: &[String], name: &str, default: &str) -> String {
     args.iter()
         .position(|a| a == name)
@@ -130,6 +149,8 @@ struct Setup {
     step: f64,
     n: u64,
     every: u64,
+    /// the plant's inputs extrapolated too (with the controller's)
+    plant_order: usize,
 }
 
 /// One pair instantiated, initialised and stepped as heli-cosim's loop steps it.
@@ -143,7 +164,18 @@ struct Floor<'a> {
     intermediate: bool,
     orders: Vec<i32>,
     rates: Vec<f64>,
+    /// the controller's rates for the plant, if extrapolated
+    plant_side: Option<PlantSide>,
     k: u64,
+}
+
+/// The plant's side of the extrapolation: the controller's rates of the
+/// actuators (FMI 3.0: with its feedthrough along the measurement's rates).
+struct PlantSide {
+    ones: Vec<i32>,
+    rates: Vec<f64>,
+    seed: Vec<f64>,
+    along: Vec<f64>,
 }
 
 impl<'a> Floor<'a> {
@@ -162,7 +194,21 @@ impl<'a> Floor<'a> {
         } else {
             ctl_fmu.instantiate("controller", CS)
         };
-        let plant = plant_fmu.instantiate("plant", CS);
+        let plant_side = (order == 1 && setup.plant_order == 1).then(|| PlantSide {
+            ones: vec![1; to_plant.connected.len()],
+            rates: vec![0.0; to_plant.connected.len()],
+            seed: vec![0.0; to_ctl.connected.len()],
+            along: vec![0.0; to_plant.connected.len()],
+        });
+        let plant = if plant_side.is_some() && intermediate {
+            let rec = Arc::new(Recorder::default());
+            let required = &to_plant.inputs;
+            plant_fmu
+                .instantiate_intermediate(c"plant", Some(required), required.len(), &rec)
+                .expect("the plant instantiates")
+        } else {
+            plant_fmu.instantiate("plant", CS)
+        };
         for inst in [&ctl, &plant] {
             let stop = setup.n as f64 * setup.step;
             ok(inst.setup_experiment(None, 0.0, Some(stop)), "setup");
@@ -186,6 +232,7 @@ impl<'a> Floor<'a> {
             intermediate,
             orders: vec![1; n],
             rates: vec![0.0; n],
+            plant_side,
             k: 0,
         }
     }
@@ -220,20 +267,57 @@ impl<'a> Floor<'a> {
                     );
                 }
             }
+            if let Some(side) = &mut self.plant_side {
+                let actuators = &self.to_plant.connected;
+                ok(
+                    ctl.get_output_derivatives(actuators, &side.ones, &mut side.rates),
+                    "derivatives",
+                );
+                if self.intermediate {
+                    let (measured, n) = (&self.to_ctl.connected, actuators.len());
+                    ok(
+                        plant.get_output_derivatives(measured, &self.orders, &mut side.seed),
+                        "derivatives",
+                    );
+                    let inputs = &self.to_ctl.inputs;
+                    let (seed, along) = (Some(&side.seed[..]), Some(&mut side.along[..]));
+                    let dd = ctl.get_directional_derivative(
+                        Some(actuators),
+                        n,
+                        Some(inputs),
+                        inputs.len(),
+                        seed,
+                        along,
+                    );
+                    ok(dd, "directional derivative");
+                    for (rate, d) in side.rates.iter_mut().zip(&side.along) {
+                        *rate += d;
+                    }
+                } else {
+                    let inputs = &self.to_plant.inputs;
+                    ok(
+                        plant.set_input_derivatives(inputs, &side.ones, &side.rates),
+                        "derivatives",
+                    );
+                }
+            }
             let h = (k + 1) as f64 * step - t;
             if self.intermediate {
-                let (required, held) = (&self.to_ctl.inputs, &self.to_ctl.values);
-                let mut answer = |update: IntermediateUpdate, inst: &RawInstance<'_>| {
-                    if update.set_requested {
-                        let set = inst.set_real_raw(Some(required), required.len(), Some(held));
-                        ok(set, "intermediate set");
-                    }
-                };
-                ok(ctl.do_step_intermediate(t, h, &mut answer), "doStep");
+                ok(
+                    ctl.do_step_intermediate(t, h, &mut answer(&self.to_ctl)),
+                    "doStep",
+                );
             } else {
                 ok(ctl.do_step(t, h), "doStep");
             }
-            ok(plant.do_step(t, h), "doStep");
+            if self.intermediate && self.plant_side.is_some() {
+                ok(
+                    plant.do_step_intermediate(t, h, &mut answer(&self.to_plant)),
+                    "doStep",
+                );
+            } else {
+                ok(plant.do_step(t, h), "doStep");
+            }
         }
         self.k = end;
         start.elapsed()
@@ -268,7 +352,13 @@ fn main() {
     });
     let every: u64 = arg(&args, "--every", "10").parse().expect("--every");
     let runs: usize = arg(&args, "--runs", "1").parse().expect("--runs");
-    assert!(order <= 1 && against.unwrap_or(0) <= 1, "orders 0 or 1");
+    let plant_order: usize = arg(&args, "--plant-order", "0")
+        .parse()
+        .expect("--plant-order");
+    assert!(
+        order <= 1 && against.unwrap_or(0) <= 1 && plant_order <= 1,
+        "orders 0 or 1"
+    );
 
     let load = |path: &std::path::Path| {
         RawFmu::load_version(path, version)
@@ -289,6 +379,7 @@ fn main() {
         step,
         n,
         every,
+        plant_order,
     };
     for _ in 0..runs {
         let mut first = Floor::new(&setup, order);
