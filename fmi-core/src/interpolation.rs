@@ -71,9 +71,14 @@ impl<M: Model> Instance<M> {
             return self.error(format_args!("{f}: not supported ({ATTRIBUTE}=\"0\")"));
         }
         let limit = "maxOutputDerivativeOrder";
-        if let Err(s) = self.check_derivative_request(f, vrs, orders, Causality::Output, max, limit)
-        {
-            return s;
+        if !self.checked_output_derivatives.holds_with(vrs, orders) {
+            if let Err(s) =
+                self.check_derivative_request(f, vrs, orders, Causality::Output, max, limit)
+            {
+                return s;
+            }
+            self.checked_output_derivatives
+                .remember_with(vrs, orders, 0);
         }
         if let Err(e) = self.model.output_derivatives(vrs, orders, values) {
             return self.error(format_args!("{f}: {e}"));
@@ -106,9 +111,13 @@ impl<M: Model> Instance<M> {
             return self.error(format_args!("{f}: not supported ({ATTRIBUTE}=\"false\")"));
         }
         let limit = "the input derivative orders this FMU extrapolates with";
-        if let Err(s) = self.check_derivative_request(f, vrs, orders, Causality::Input, max, limit)
-        {
-            return s;
+        if !self.checked_input_derivatives.holds_with(vrs, orders) {
+            if let Err(s) =
+                self.check_derivative_request(f, vrs, orders, Causality::Input, max, limit)
+            {
+                return s;
+            }
+            self.checked_input_derivatives.remember_with(vrs, orders, 0);
         }
         if let Some(i) = values.iter().position(|x| !x.is_finite()) {
             return self.error(format_args!(

@@ -108,25 +108,29 @@ fn bad_requests_are_errors_with_a_message() {
     assert_eq!(me.setup_experiment(None, 0.0, None), OK);
     assert_eq!(me.enter_initialization_mode(), OK);
     assert_eq!(me.exit_initialization_mode(), OK);
-    for (unknown, known, seed, message) in [
-        (9999, t_m, 1.0, "unknown value reference 9999"),
-        (der_v_x, 9999, 1.0, "unknown value reference 9999"),
-        (der_v_x, fmu.vr("m"), 1.0, "'m' (vr 0) cannot be a known"),
-        (
-            der_v_x,
-            fmu.vr("R_11"),
-            1.0,
-            "'R_11' (vr 206) cannot be a known",
-        ),
-        (t_m, p_x, 1.0, "'T_m' (vr 100) cannot be an unknown"),
-        (der_v_x, t_m, f64::NAN, "seed 0 is not finite"),
-    ] {
-        let (status, why) = request(&me, unknown, known, seed);
-        assert_eq!(status, ERROR, "{message}");
-        assert!(why.contains(message), "{why} should say {message}");
+    // Twice: the second time after a valid request of the same arrays,
+    // which the layer remembers (the seed is checked every time).
+    for _ in 0..2 {
+        for (unknown, known, seed, message) in [
+            (9999, t_m, 1.0, "unknown value reference 9999"),
+            (der_v_x, 9999, 1.0, "unknown value reference 9999"),
+            (der_v_x, fmu.vr("m"), 1.0, "'m' (vr 0) cannot be a known"),
+            (
+                der_v_x,
+                fmu.vr("R_11"),
+                1.0,
+                "'R_11' (vr 206) cannot be a known",
+            ),
+            (t_m, p_x, 1.0, "'T_m' (vr 100) cannot be an unknown"),
+            (der_v_x, t_m, f64::NAN, "seed 0 is not finite"),
+        ] {
+            let (status, why) = request(&me, unknown, known, seed);
+            assert_eq!(status, ERROR, "{message}");
+            assert!(why.contains(message), "{why} should say {message}");
+        }
+        // Still usable after the errors.
+        assert_eq!(request(&me, der_v_x, t_m, 1.0).0, OK);
     }
-    // Still usable after the errors.
-    assert_eq!(request(&me, der_v_x, t_m, 1.0).0, OK);
     // Co-Simulation: the states are the FMU's own, only inputs are knowns.
     let cs = fmu.instantiate("cs", CS);
     assert_eq!(cs.setup_experiment(None, 0.0, None), OK);

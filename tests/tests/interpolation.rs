@@ -94,19 +94,23 @@ fn output_derivative_requests_out_of_range_are_errors_with_a_message() {
         let fmu = plant(version);
         let inst = flying(&fmu);
         let mut out = [0.0];
-        for (vrs, order, named) in [
-            ([200], 2, "outside 1..=1 (maxOutputDerivativeOrder)"),
-            ([200], 0, "order 0"),
-            ([100], 1, "'T_m' (vr 100) is not an output"),
-            ([999], 1, "unknown value reference 999"),
-        ] {
-            inst.log.clear();
-            assert_eq!(inst.get_output_derivatives(&vrs, &[order], &mut out), ERROR);
-            let e = inst.log.errors().pop().unwrap_or_default();
-            assert!(e.contains(named), "{version:?}: {e}");
+        // Twice: the second time after a valid request, which the layer
+        // remembers.
+        for _ in 0..2 {
+            for (vrs, order, named) in [
+                ([200], 2, "outside 1..=1 (maxOutputDerivativeOrder)"),
+                ([200], 0, "order 0"),
+                ([100], 1, "'T_m' (vr 100) is not an output"),
+                ([999], 1, "unknown value reference 999"),
+            ] {
+                inst.log.clear();
+                assert_eq!(inst.get_output_derivatives(&vrs, &[order], &mut out), ERROR);
+                let e = inst.log.errors().pop().unwrap_or_default();
+                assert!(e.contains(named), "{version:?}: {e}");
+            }
+            // Usable after each: a valid request still answers.
+            assert_eq!(inst.get_output_derivatives(&[200], &[1], &mut out), OK);
         }
-        // Usable after each: a valid request still answers.
-        assert_eq!(inst.get_output_derivatives(&[200], &[1], &mut out), OK);
         // Before initialisation it is not allowed.
         let fresh = fmu.instantiate("fresh", CS);
         assert_eq!(fresh.get_output_derivatives(&[200], &[1], &mut out), ERROR);
@@ -251,6 +255,23 @@ fn input_derivative_misuse_is_an_error_with_a_message_and_changes_nothing() {
         assert_eq!(inst.do_step(0.0, 0.01), OK);
         assert_eq!(internal(&inst), held, "{named}");
     }
+    // The arrays of a valid request, which the layer remembers: the values
+    // are checked still.
+    assert_eq!(inst.set_fmu_state(Some(&start)), OK);
+    assert_eq!(
+        inst.set_input_derivatives(&[100, 101], &[1, 1], &[0.5, 0.5]),
+        OK
+    );
+    assert_eq!(inst.set_fmu_state(Some(&start)), OK);
+    inst.log.clear();
+    assert_eq!(
+        inst.set_input_derivatives(&[100, 101], &[1, 1], &[0.5, f64::NAN]),
+        ERROR
+    );
+    let e = inst.log.errors().pop().unwrap_or_default();
+    assert!(e.contains("is not finite"), "{e}");
+    assert_eq!(inst.do_step(0.0, 0.01), OK);
+    assert_eq!(internal(&inst), held, "after a remembered request's NaN");
     // Model Exchange has no input derivatives; the plant takes orders 1, 2.
     let me = fmu.instantiate("me", ME);
     assert_eq!(me.set_input_derivatives(&[100], &[1], &[0.5]), ERROR);

@@ -24,42 +24,90 @@ pub fn time_eps(t: f64) -> f64 {
 /// The longest value-reference array [`CheckedRefs`] remembers.
 pub const CHECKED_REFS_MAX: usize = 32;
 
-/// The value-reference array of the last get or set that passed the layer's
-/// per-element checks of everything that depends on the value reference only
-/// (known, of the right type and, for a set, an input without min and max).
-/// Masters pass the same array every step; when it comes again, those
-/// checks are one comparison of the arrays.
+/// The value-reference array of the last call of one kind that passed the
+/// layer's per-element checks of everything that depends on its arrays
+/// only (known, of the right type and, for a set, an input without min and
+/// max; for a derivative request, its orders or knowns as well, the second
+/// array). Masters pass the same arrays every step; when they come again,
+/// those checks are one comparison of the arrays.
 #[derive(Clone, Copy)]
-struct CheckedRefs {
+pub(crate) struct CheckedRefs {
     len: usize,
     vrs: [ValueReference; CHECKED_REFS_MAX],
+    with_len: usize,
+    with: [u32; CHECKED_REFS_MAX],
     /// For a set: the states in which all of them may be set.
     settable_in: u8,
+}
+
+/// An element of a request's second array: a value reference or an order.
+pub(crate) trait Key: Copy {
+    fn key(self) -> u32;
+}
+
+impl Key for u32 {
+    #[inline(always)]
+    fn key(self) -> u32 {
+        self
+    }
+}
+
+impl Key for i32 {
+    #[inline(always)]
+    fn key(self) -> u32 {
+        self as u32
+    }
 }
 
 impl CheckedRefs {
     const EMPTY: CheckedRefs = CheckedRefs {
         len: 0,
         vrs: [0; CHECKED_REFS_MAX],
+        with_len: 0,
+        with: [0; CHECKED_REFS_MAX],
         settable_in: 0,
     };
 
     #[inline]
     fn holds(&self, vrs: &[ValueReference]) -> bool {
+        self.holds_with::<u32>(vrs, &[])
+    }
+
+    /// Whether `vrs` and `with` are the arrays remembered.
+    #[inline]
+    pub(crate) fn holds_with<K: Key>(&self, vrs: &[ValueReference], with: &[K]) -> bool {
         // Without early exit (a few dozen elements): compiles to vector
         // compares instead of a call to memcmp.
         !vrs.is_empty()
             && vrs.len() == self.len
+            && with.len() == self.with_len
             && self.vrs[..self.len]
                 .iter()
                 .zip(vrs)
                 .fold(true, |same, (a, b)| same & (a == b))
+            && self.with[..self.with_len]
+                .iter()
+                .zip(with)
+                .fold(true, |same, (&a, &b)| same & (a == b.key()))
     }
 
     fn remember(&mut self, vrs: &[ValueReference], settable_in: u8) {
-        if vrs.len() <= CHECKED_REFS_MAX {
+        self.remember_with::<u32>(vrs, &[], settable_in);
+    }
+
+    pub(crate) fn remember_with<K: Key>(
+        &mut self,
+        vrs: &[ValueReference],
+        with: &[K],
+        settable_in: u8,
+    ) {
+        if vrs.len() <= CHECKED_REFS_MAX && with.len() <= CHECKED_REFS_MAX {
             self.vrs[..vrs.len()].copy_from_slice(vrs);
             self.len = vrs.len();
+            for (slot, k) in self.with.iter_mut().zip(with) {
+                *slot = k.key();
+            }
+            self.with_len = with.len();
             self.settable_in = settable_in;
         }
     }
@@ -81,6 +129,13 @@ pub struct Instance<M: Model> {
     checked_get_real: CheckedRefs,
     /// The last fmi2SetReal array found to be all plain Real inputs.
     checked_set_real: CheckedRefs,
+    /// The last output-derivative request (value references, orders) found
+    /// valid, and the last input-derivative one.
+    pub(crate) checked_output_derivatives: CheckedRefs,
+    pub(crate) checked_input_derivatives: CheckedRefs,
+    /// The last directional-derivative request (unknowns, knowns) found
+    /// valid.
+    checked_jacobian: CheckedRefs,
     /// The value reference under which the ABI declares the independent
     /// variable (time), if it declares one (FMI 3.0 must): reads of it
     /// return the time.
@@ -106,6 +161,9 @@ impl<M: Model> Instance<M> {
             guid_hash,
             checked_get_real: CheckedRefs::EMPTY,
             checked_set_real: CheckedRefs::EMPTY,
+            checked_output_derivatives: CheckedRefs::EMPTY,
+            checked_input_derivatives: CheckedRefs::EMPTY,
+            checked_jacobian: CheckedRefs::EMPTY,
             independent: None,
             intermediate: None,
         }
@@ -283,5 +341,34 @@ impl<M: Model> Instance<M> {
         self.stop_time = None;
         self.tolerance = None;
         OK
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn remembered_arrays_hold_for_the_same_arrays_only() {
+        let mut c = CheckedRefs::EMPTY;
+        assert!(!c.holds(&[]), "nothing is remembered of an empty array");
+        c.remember_with(&[200, 201], &[1i32, 1], 0);
+        assert!(c.holds_with(&[200, 201], &[1i32, 1]));
+        for (vrs, orders) in [
+            (&[200, 201][..], &[1i32, 2][..]),
+            (&[200, 201], &[1]),
+            (&[200], &[1, 1]),
+            (&[201, 200], &[1, 1]),
+            (&[200, 201], &[]),
+        ] {
+            assert!(!c.holds_with(vrs, orders), "{vrs:?} {orders:?}");
+        }
+        c.remember(&[100, 101, 102], 0b10);
+        assert!(c.holds(&[100, 101, 102]) && c.settable_in == 0b10);
+        assert!(!c.holds_with(&[100, 101, 102], &[1i32]));
+        // Longer than it keeps: forgotten, never held.
+        let long: Vec<u32> = (0..CHECKED_REFS_MAX as u32 + 1).collect();
+        c.remember(&long, 0);
+        assert!(c.holds(&[100, 101, 102]) && !c.holds(&long));
     }
 }

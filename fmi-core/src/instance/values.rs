@@ -293,11 +293,28 @@ impl<M: Model> Instance<M> {
     /// every known an input or (Model Exchange) a continuous state, and the
     /// seed is finite.
     fn check_jacobian_request(
-        &self,
+        &mut self,
         f: &str,
         unknowns: &[ValueReference],
         knowns: &[ValueReference],
         seed: &[f64],
+    ) -> Result<(), Status> {
+        if !self.checked_jacobian.holds_with(unknowns, knowns) {
+            self.check_jacobian_arrays(f, unknowns, knowns)?;
+            self.checked_jacobian.remember_with(unknowns, knowns, 0);
+        }
+        if let Some(i) = seed.iter().position(|x| !x.is_finite()) {
+            return Err(self.error(format_args!("{f}: seed {i} is not finite ({})", seed[i])));
+        }
+        Ok(())
+    }
+
+    /// [`Self::check_jacobian_request`] of the unknowns and knowns.
+    fn check_jacobian_arrays(
+        &self,
+        f: &str,
+        unknowns: &[ValueReference],
+        knowns: &[ValueReference],
     ) -> Result<(), Status> {
         if !M::PROVIDES_DIRECTIONAL_DERIVATIVE {
             return Err(self.error(format_args!(
@@ -337,9 +354,6 @@ impl<M: Model> Instance<M> {
                     row.name
                 )));
             }
-        }
-        if let Some(i) = seed.iter().position(|x| !x.is_finite()) {
-            return Err(self.error(format_args!("{f}: seed {i} is not finite ({})", seed[i])));
         }
         Ok(())
     }
