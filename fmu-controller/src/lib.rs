@@ -839,9 +839,19 @@ impl Model for ControllerModel {
         self.sync_params()?;
         let u = inputs_of(&self.inputs);
         let stepping = self.controller.armed(self.time, &u.meas, &u.external);
-        let rate = stepping
-            .state_rate(self.time, &stepping.state, &u.meas, &u.external)
-            .map_err(ModelError::from_display)?;
+        // The outputs read at this point hold the rate, as for a step (with
+        // the filter armed, `stepping` is the controller itself).
+        let computed = self.outputs.as_ref().filter(|out| {
+            self.controller.filter_armed
+                && out.projected_defect == 0.0
+                && !self.outputs_of_start_attitude
+        });
+        let rate = match computed {
+            Some(out) => out.state_rate,
+            None => stepping
+                .state_rate(self.time, &stepping.state, &u.meas, &u.external)
+                .map_err(ModelError::from_display)?,
+        };
         let held = self.law_along(&stepping, 1.0, &rate, &[0.0; inputs::COUNT])?;
         read_dual_parts(&held, vrs, out)?;
         if self.extrapolating {

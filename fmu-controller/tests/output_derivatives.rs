@@ -135,3 +135,35 @@ fn output_derivatives_are_the_rates_of_the_outputs_along_the_next_step() {
         }
     }
 }
+
+#[test]
+fn output_derivatives_are_the_same_with_the_outputs_read_first_or_not() {
+    // After the outputs are read the derivatives take the state's rate from
+    // them; without, they compute it: to the bit the same.
+    for fmu in fmus() {
+        for t in [0.0, 2.0, 10.1] {
+            let Flown { inst, .. } = flown(&fmu, t);
+            let outputs = fmu.vrs("output");
+            let orders = vec![1; outputs.len()];
+            let mut start = RawState::null();
+            assert_eq!(inst.get_fmu_state(Some(&mut start)), OK);
+            let mut dy = [vec![0.0; outputs.len()], vec![0.0; outputs.len()]];
+            for (read_first, d) in [false, true].into_iter().zip(dy.iter_mut()) {
+                assert_eq!(inst.set_fmu_state(Some(&start)), OK);
+                if read_first {
+                    let mut y = vec![0.0; outputs.len()];
+                    assert_eq!(inst.get_real(&outputs, &mut y), OK);
+                }
+                assert_eq!(inst.get_output_derivatives(&outputs, &orders, d), OK);
+            }
+            inst.free_fmu_state(Some(&mut start));
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(&dy[0]),
+                bits(&dy[1]),
+                "{:?} at {t} s",
+                fmu.version_of_abi()
+            );
+        }
+    }
+}
