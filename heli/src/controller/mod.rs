@@ -241,8 +241,8 @@ pub struct Controller {
     /// Until the first step the filter sits at rest on the current U
     /// (x₁(0) = U(0), x₂(0) = 0 with U(0) from the inputs at the start time).
     pub filter_armed: bool,
-    /// The paper's reference where the last substep ended, for the outputs
-    /// at that time.
+    /// The paper's reference where the last step ended, for the outputs at
+    /// that time.
     #[serde(skip)]
     end_reference: ReferenceMemo,
 }
@@ -311,7 +311,7 @@ impl Controller {
         memo.unwrap_or_else(|| self.reference_at(t, external))
     }
 
-    /// Keep the paper's reference at `t` in the memo (a substep's end).
+    /// Keep the paper's reference at `t` in the memo (a step's end).
     #[inline(always)]
     fn remember_reference(&mut self, t: f64) {
         if self.params.reference == ReferenceKind::PaperFigureEight
