@@ -147,8 +147,8 @@ def floor(*args: object) -> list[str]:
     return subprocess.run([str(FLOOR), *map(str, args)], check=True, capture_output=True, text=True).stdout.split()
 
 
-def floor_time(step: float, stop: float, order: int) -> tuple[float, float]:
-    out = floor("--version", 2, "--step", step, "--stop", stop, "--order", order)
+def floor_time(step: float, stop: float, order: int, plant_order: int) -> tuple[float, float]:
+    out = floor("--version", 2, "--step", step, "--stop", stop, "--order", order, "--plant-order", plant_order)
     return float(out[1]) / 1e3, float(out[3])
 
 
@@ -170,7 +170,9 @@ def bench_floor(runs: int, stop: float) -> None:
         for _ in range(runs):
             for key in times:
                 if key == "floor":
-                    wall, p_z = floor_time(0.001, stop, order)
+                    # the plant's inputs extrapolated too, as heli-cosim does
+                    plant_order = plant_input_derivative_order(setup, None, controller_order=order)
+                    wall, p_z = floor_time(0.001, stop, order, plant_order)
                 else:
                     wall, p_z = loop_time(setup, 0.001, stop, order, Master(key))
                 times[key].append(wall)
