@@ -62,6 +62,39 @@ pub fn paper_reference<T: Real>(t: T, figure_eight: bool) -> RefPoint<T> {
     }
 }
 
+/// The paper's reference at one time and branch, as [`paper_reference`]
+/// gave it, kept: the controller's last RK4 stage evaluates it at a step's
+/// end, where the outputs of the next communication point need it again. A
+/// cache of a function of its key alone, so no part of what holds it: any
+/// two are equal, and a deserialised one is empty.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct ReferenceMemo(Option<(u64, bool, RefPoint)>);
+
+impl ReferenceMemo {
+    /// The point at `t` on the branch `figure_eight`.
+    pub(crate) fn of(t: f64, figure_eight: bool) -> ReferenceMemo {
+        let point = paper_reference(t, figure_eight);
+        ReferenceMemo(Some((t.to_bits(), figure_eight, point)))
+    }
+
+    /// The point at `t` on the branch `figure_eight`, if it is the one kept.
+    #[inline(always)]
+    pub(crate) fn get(&self, t: f64, figure_eight: bool) -> Option<RefPoint> {
+        match self.0 {
+            Some((bits, eight, point)) if bits == t.to_bits() && eight == figure_eight => {
+                Some(point)
+            }
+            _ => None,
+        }
+    }
+}
+
+impl PartialEq for ReferenceMemo {
+    fn eq(&self, _: &ReferenceMemo) -> bool {
+        true
+    }
+}
+
 /// Hover at a fixed point.
 pub fn hover_reference<T: Real>(p: Vector3<f64>) -> RefPoint<T> {
     RefPoint {

@@ -31,7 +31,7 @@ use crate::integrator::{self, time_eps, Finite, Stepper};
 use crate::params::{ControllerParams, ReferenceKind};
 use crate::real::{Dual64, Real};
 use crate::so3;
-use crate::trajectory::{self, RefPoint, LIFT_END};
+use crate::trajectory::{self, RefPoint, ReferenceMemo, LIFT_END};
 
 pub use allocation::{allocate, torque_matrices};
 pub use attitude::{
@@ -247,35 +247,6 @@ pub struct Controller {
     end_reference: ReferenceMemo,
 }
 
-/// The paper's reference at one time and branch, as [`paper_reference`]
-/// gave it: the last RK4 stage of a step evaluates it at the step's end,
-/// where the outputs of the next communication point need it again. A
-/// cache of a function of the key alone, so no part of what a controller
-/// is: any two are equal, and a deserialised controller starts without.
-///
-/// [`paper_reference`]: trajectory::paper_reference
-#[derive(Clone, Copy, Debug, Default)]
-struct ReferenceMemo(Option<(u64, bool, RefPoint)>);
-
-impl ReferenceMemo {
-    /// The point at `t` on the branch `figure_eight`, if it is the one kept.
-    #[inline(always)]
-    fn get(&self, t: f64, figure_eight: bool) -> Option<RefPoint> {
-        match self.0 {
-            Some((bits, eight, point)) if bits == t.to_bits() && eight == figure_eight => {
-                Some(point)
-            }
-            _ => None,
-        }
-    }
-}
-
-impl PartialEq for ReferenceMemo {
-    fn eq(&self, _: &ReferenceMemo) -> bool {
-        true
-    }
-}
-
 impl Controller {
     pub fn new(params: ControllerParams, t0: f64) -> Result<Self, HeliError> {
         params.validate()?;
@@ -317,8 +288,7 @@ impl Controller {
         if self.params.reference == ReferenceKind::PaperFigureEight
             && self.end_reference.get(t, self.figure_eight).is_none()
         {
-            let point = trajectory::paper_reference(t, self.figure_eight);
-            self.end_reference = ReferenceMemo(Some((t.to_bits(), self.figure_eight, point)));
+            self.end_reference = ReferenceMemo::of(t, self.figure_eight);
         }
     }
 
@@ -994,53 +964,34 @@ mod tests {
 
     #[test]
     fn the_outputs_after_a_step_are_those_without_the_kept_reference() {
-        // Steps of 2⁻¹⁰ s and 2.5·2⁻¹⁰ s (three substeps), exact in
-        // binary, so that one ends at the switch to the figure-eight at 10 s
-        // itself, on a moving measurement: after each, the outputs read the
-        // end's reference from the memo (except at the switch, whose branch
-        // differs), and they are those of the same controller without it,
-        // to the bit.
-        let plant = Plant::new(PlantParams::default(), 0.0).unwrap();
-        let external = RefPoint::default();
+        // Steps of 2⁻¹⁰ s and 2.5·2⁻¹⁰ s (three substeps), exact in binary,
+        // one ending at the switch to the figure-eight at 10 s itself: the
+        // outputs after each read the end's reference from the memo (but at
+        // the switch) and are those without it, to the bit.
+        let (r, external) = (rotation_from_euler_zyx(0.1, -0.2, 0.3), RefPoint::default());
         let step = 1.0 / 1024.0;
         let mut t = LIFT_END - 4.0 * step;
         let mut c = Controller::new(ControllerParams::default(), t).unwrap();
         let mut hits = 0;
         for k in 0..20 {
-            let h = if k < 4 || k % 2 == 0 {
-                step
-            } else {
-                2.5 * step
-            };
-            let meas = Measurement {
-                p: plant.state.p + Vector3::new(0.01, -0.02, 0.03) * k as f64,
-                v: Vector3::new(0.1, 0.0, -0.1) * (k as f64).sin(),
-                r: plant.state.r,
-                omega: Vector3::new(0.0, 0.02, -0.01) * k as f64,
-            };
+            let (h, x) = (if k < 4 || k % 2 == 0 { 1.0 } else { 2.5 } * step, k as f64);
+            let p = Vector3::new(0.1, -0.2, 0.3) * x;
+            let (v, omega) = (p * x.sin(), p * 0.1);
+            let meas = Measurement { p, v, r, omega };
             c.do_step(t, h, &meas, &external).unwrap();
             t += h;
             assert_eq!(c.figure_eight, t >= LIFT_END);
             hits += usize::from(c.end_reference.get(t, c.figure_eight).is_some());
-            let without = Controller {
-                end_reference: ReferenceMemo::default(),
-                ..c.clone()
-            };
-            let (kept, fresh) = (
-                c.evaluate(t, &meas, &external).unwrap(),
-                without.evaluate(t, &meas, &external).unwrap(),
-            );
-            assert_eq!(kept, fresh, "after the step to {t}");
-            assert_eq!(
-                kept.t_t.to_bits(),
-                fresh.t_t.to_bits(),
-                "after the step to {t}"
-            );
+            let mut without = c.clone();
+            without.end_reference = ReferenceMemo::default();
+            let kept = c.evaluate(t, &meas, &external).unwrap();
+            let fresh = without.evaluate(t, &meas, &external).unwrap();
+            assert_eq!(kept, fresh, "at {t}");
+            assert_eq!(kept.t_t.to_bits(), fresh.t_t.to_bits(), "at {t}");
         }
-        assert!(c.figure_eight);
         assert!(
             hits >= 18,
-            "the memo held the end's point {hits} times in 20"
+            "the memo held the end's point {hits} of 20 times"
         );
     }
 }
