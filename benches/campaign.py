@@ -30,6 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from heli_cosim.campaign import engine, spec, validate
+from heli_cosim.connections import contract
 from heli_cosim.cosim import initialize, run_cosim
 from heli_cosim.fmi import Interface
 from heli_cosim.instances import Instance, prepare
@@ -182,7 +183,8 @@ def bench_overhead(runs: int, stop: float, repeat: int) -> None:
             for run in c.runs():
                 setup = prepare(CONTROLLER, PLANT, run.specs())
                 names, data = run_cosim(CONTROLLER, PLANT, stop, 0.001, 0.01, setup=setup)
-                summarize(names, data, kappa_f=kappa_f(setup.controller, setup.assignments))
+                buses = contract(setup.controller, setup.plant)
+                summarize(names, data, buses, kappa_f=kappa_f(setup.controller, setup.assignments))
             wall["plain"].append((time.perf_counter() - t0) / runs)
             cpu["plain"].append((time.process_time() - c0) / runs)
 

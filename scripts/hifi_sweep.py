@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 
 import heli_cosim
+from heli_cosim.connections import Buses, load_side
 from heli_cosim.summary import flat_metrics, summarize
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -46,11 +47,11 @@ def fly(plant: str, params: list[str], stop: float = 60.0):
         names, data = heli_cosim.run_cosim(CONTROLLER, plant, stop_time=stop, params=NO_DROP + params)
     except Exception as e:  # the controller's fmi2Error, a non-finite state
         return None, str(e).splitlines()[0][:160]
-    return (names, data), None
+    return (names, data, Buses.of_plant(load_side(plant, "plant"))), None
 
 
 def metrics(run) -> dict:
-    """The runner's summary metrics this study reports (heli_cosim.summary.METRICS)."""
+    """The runner's summary metrics this study reports (heli_cosim.summary.metrics)."""
     m = flat_metrics(summarize(*run))
     return {
         "peak_e_R": m["e_R_peak_after_1s"],

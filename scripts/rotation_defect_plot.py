@@ -32,7 +32,7 @@ def defect_history(fmu: Path, rtol: float) -> tuple[np.ndarray, np.ndarray]:
         output_interval=0.01, output=R_NAMES,
     )
     names = list(res.dtype.names)
-    defect = rotation_defect(names, np.column_stack([res[n] for n in names]))
+    defect = rotation_defect(names, np.column_stack([res[n] for n in names]), R_NAMES)
     assert defect is not None
     return res["time"], defect
 

@@ -11,7 +11,7 @@ python3 scripts/tanh.py --check
 python3 scripts/import_cycles.py
 cargo clippy --workspace --all-targets -- -D warnings
 cargo run --release -p build-fmu
-cargo build --release -p heli
+cargo build --release -p heli-sim
 if [ "${HELI_FMU_WINDOWS:-1}" != 0 ]; then
   # The crates with code of their own for Windows, linted for it (release:
   # the host's build scripts, bindgen above all, are built already); the

@@ -12,6 +12,8 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 
+from heli_cosim.connections import Buses
+
 AX = ("x", "y", "z")
 #: (name, causality, type, start, variability)
 VariableRow = tuple[str, str, str, Any, str]
@@ -19,6 +21,10 @@ R_NAMES = [f"R_{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
 FEEDBACK = [f"p_{a}" for a in AX] + [f"v_{a}" for a in AX] + R_NAMES + [f"omega_{a}" for a in AX]
 REFS = [f"{k}_ref_{a}" for k in ("p", "v", "a") for a in AX]
 ACTUATORS = ["T_m", "T_t", "a_s", "b_s"]
+#: the plant interface's buses as heli-bus declares them, for runs made by hand
+BUSES = Buses(
+    tuple(ACTUATORS), tuple(FEEDBACK), {"T_m": "N", "T_t": "N", "a_s": "rad", "b_s": "rad"}, "the test's buses"
+)
 
 
 def controller_variables() -> list[VariableRow]:

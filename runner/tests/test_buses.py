@@ -8,7 +8,7 @@ import zipfile
 import pytest
 
 from heli_cosim.buses import ENTRIES
-from heli_cosim.connections import contract, load_side
+from heli_cosim.connections import Buses, contract, load_side
 from heli_cosim.errors import RunnerError
 from heli_cosim.fmi import FmiVersion
 from heli_cosim.testing import skip_unless_ci
@@ -42,6 +42,25 @@ def test_the_real_archives_declare_the_buses(version):
     bus = contract(controller, plant)
     assert bus.actuators == ("T_m", "T_t", "a_s", "b_s")
     assert bus.external == {f"{k}_ref_{a}" for k in "pva" for a in "xyz"}
+    assert bus.measurement == controller.terminals["measurement"]
+    m = bus.measured
+    assert (m.position, m.velocity[0], m.rotation[3], m.rate) == (
+        ("p_x", "p_y", "p_z"), "v_x", "R_21", ("omega_x", "omega_y", "omega_z")
+    )
+    assert [bus.units[n] for n in bus.actuators] == ["N", "N", "rad", "rad"]
+    assert (bus.units["v_z"], bus.units["R_11"], bus.units["omega_y"]) == ("m/s", "", "rad/s")
+    alone = Buses.of_plant(plant)
+    assert (alone.actuators, alone.measurement, alone.units) == (bus.actuators, bus.measurement, bus.units)
+
+
+def test_a_measurement_bus_that_is_no_measured_state_is_named_with_the_fmu():
+    buses = Buses(("T_m",), ("p_x", "p_y", "p_z", "v_x"), {}, "plant FMU x.fmu")
+    with pytest.raises(RunnerError) as e:
+        _ = buses.measured
+    assert str(e.value) == (
+        "plant FMU x.fmu: the measurement bus has 4 members (p_x, p_y, p_z, v_x), not the measured "
+        "state's 18: position (3), velocity (3), rotation (9), rate (3)"
+    )
 
 
 def test_a_member_that_names_no_variable_is_named_with_the_fmu(tmp_path):

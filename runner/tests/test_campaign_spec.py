@@ -12,7 +12,7 @@ from heli_cosim.campaign.toml_lines import key_lines
 from heli_cosim.campaign.validate import load
 from heli_cosim.cli import campaign as cli
 from heli_cosim.parameters import parse_set
-from heli_cosim.summary import METRICS
+from heli_cosim.summary import metrics
 
 
 @pytest.fixture
@@ -94,7 +94,7 @@ def test_a_runs_settings_are_the_exact_values_as_set_strings(write):
 
 def test_the_metrics_and_limits_are_the_summary_metrics(write):
     c = load(write(GOOD))
-    assert c.metrics == list(METRICS)
+    assert c.metrics == list(metrics(("T_m", "T_t", "a_s", "b_s")))
     assert c.limits == {"e_R_peak_after_1s": 0.9}
     kept = load(write(GOOD + '\n[metrics]\nkeep = ["p_e_rms_45_60", "finite"]\n'))
     assert kept.metrics == ["p_e_rms_45_60", "finite"]

@@ -9,6 +9,7 @@ import pytest
 
 from heli_cosim import run_cosim, run_model_exchange
 from heli_cosim.cli.cosim import main
+from heli_cosim.connections import contract, load_side
 from heli_cosim.summary import e_R_norm, summarize
 from heli_cosim.testing import skip_unless_ci
 
@@ -54,7 +55,7 @@ def test_model_exchange_few_seconds_agrees_with_cosim():
 def test_through_the_turn_at_10s():
     names, data = run_cosim(CTRL, PLANT, stop_time=12.0, step=0.001, output_interval=0.01)
     _check(names, data, 12.0)
-    s = summarize(names, data)
+    s = summarize(names, data, contract(load_side(CTRL, "controller"), load_side(PLANT, "plant")))
     assert s["e_R_norm"]["below_1"]
     assert 9.5 <= s["e_R_norm"]["peak_after_1s"]["t"] <= 12.0
 

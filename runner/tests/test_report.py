@@ -31,7 +31,7 @@ from heli_cosim.report.run import FlownRun, report_run
 from heli_cosim.summary import kappa_f, summarize
 
 from browser import PLOTS, Page, chromium_path, pixel_spread
-from fakes import controller_variables, plant_variables, write_md
+from fakes import BUSES, controller_variables, plant_variables, write_md
 
 GAINS = [("alpha_p", "parameter", "Real", 1.0, "fixed"), ("g", "parameter", "Real", 9.81, "fixed")]
 
@@ -88,7 +88,7 @@ def synthetic_run(tmp_path: Path, label: str, params: list[str], drift: float) -
         data[:, col[f"zeta_hat_{a}"]] = 0.01 * t * (k + 1) / 60
     data[:, col["e_R_norm"]] = np.linalg.norm(data[:, [col[f"e_R_{a}"] for a in "xyz"]], axis=1)
     out = tmp_path / label
-    summary = summarize(names, data, kappa_f=kappa_f(setup.controller, setup.assignments),
+    summary = summarize(names, data, BUSES, kappa_f=kappa_f(setup.controller, setup.assignments),
                         meta={"interface": "co-simulation", "controller": "c.ssp: controller", "plant": "c.ssp: plant"})
     run, path = report_run(str(out), label, setup, names, data, summary)
     assert path == str(out / "report.html")

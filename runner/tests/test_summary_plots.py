@@ -4,8 +4,11 @@ import os
 import numpy as np
 import pytest
 
+from heli_cosim.connections import Buses
 from heli_cosim.plots import make_plots
-from heli_cosim.summary import METRICS, flat_metrics, summarize, to_markdown, write_csv, write_summary
+from heli_cosim.summary import flat_metrics, metrics, summarize, to_markdown, write_csv, write_summary
+
+from fakes import ACTUATORS, BUSES
 
 AX = "xyz"
 
@@ -43,7 +46,7 @@ def synthetic(t_end=60.0, dt=0.01):
 
 def test_metrics():
     names, data = synthetic()
-    s = summarize(names, data, wall_time=1.5, kappa_f={"x": 2.0, "y": 2.0, "z": 2.0})
+    s = summarize(names, data, BUSES, wall_time=1.5, kappa_f={"x": 2.0, "y": 2.0, "z": 2.0})
     assert s["e_R_norm"]["peak"] == {"value": pytest.approx(0.8), "t": 0.0}
     assert s["e_R_norm"]["peak_after_1s"]["value"] == pytest.approx(0.6)
     assert s["e_R_norm"]["peak_after_1s"]["t"] == pytest.approx(10.0)
@@ -72,7 +75,7 @@ def test_phases_limited_to_run_and_computed_norms():
     drop = [names.index("e_R_norm")]
     names2 = [n for i, n in enumerate(names) if i not in drop]
     data2 = np.delete(data, drop, axis=1)
-    s = summarize(names2, data2)
+    s = summarize(names2, data2, BUSES)
     assert [p["phase"] for p in s["p_e_norm"]["phases"]] == ["whole run", "0-10 s"]
     assert s["e_R_norm"]["peak"]["value"] == pytest.approx(0.8)  # from e_R_x..z
     assert "kappa_f" not in s
@@ -80,13 +83,13 @@ def test_phases_limited_to_run_and_computed_norms():
 
 def test_sigma_beyond_kappa_flagged():
     names, data = synthetic()
-    s = summarize(names, data, kappa_f={"x": 2.0, "y": 2.0, "z": 1.0})
+    s = summarize(names, data, BUSES, kappa_f={"x": 2.0, "y": 2.0, "z": 1.0})
     assert s["sigma_hat_within_kappa"] is False
 
 
 def test_write_outputs(tmp_path):
     names, data = synthetic(t_end=20.0, dt=0.05)
-    s = summarize(names, data, wall_time=0.1, meta={"interface": "co-simulation", "parameters": []})
+    s = summarize(names, data, BUSES, wall_time=0.1, meta={"interface": "co-simulation", "parameters": []})
     pj, pm = write_summary(s, str(tmp_path))
     assert json.load(open(pj))["samples"] == len(data)
     md = open(pm).read()
@@ -101,7 +104,8 @@ def test_write_outputs(tmp_path):
 
 def test_plots_written(tmp_path):
     names, data = synthetic(t_end=20.0, dt=0.05)
-    paths = make_plots(names, data, str(tmp_path), kappa_f={"x": 2.0, "y": 2.0, "z": 2.0})
+    position = BUSES.measured.position
+    paths = make_plots(names, data, str(tmp_path), {"p_e_x": "m"}, position, kappa_f={"x": 2.0, "y": 2.0, "z": 2.0})
     expected = {"trajectory_3d.png", "position_error.png", "attitude_error.png", "eR_norm.png",
                 "sigma_hat.png", "zeta_hat.png", "results.png"}
     assert {os.path.basename(p) for p in paths} == expected
@@ -113,9 +117,9 @@ def test_plots_written(tmp_path):
 
 def test_flat_metrics_are_the_summary_values():
     names, data = synthetic()
-    s = summarize(names, data, kappa_f={"x": 2.0, "y": 2.0, "z": 2.0})
+    s = summarize(names, data, BUSES, kappa_f={"x": 2.0, "y": 2.0, "z": 2.0})
     flat = flat_metrics(s)
-    assert list(flat) == list(METRICS)
+    assert list(flat) == list(metrics(ACTUATORS))
     ph = {p["phase"]: p for p in s["p_e_norm"]["phases"]}
     assert flat["p_e_rms_45_60"] == ph["45-60 s"]["rms"] and flat["p_e_max_15_60"] == ph["15-60 s"]["max"]
     assert flat["e_R_peak_after_1s"] == pytest.approx(0.6) and flat["e_R_peak_after_1s_t"] == pytest.approx(10.0)
@@ -124,6 +128,22 @@ def test_flat_metrics_are_the_summary_values():
     # summary.json read back gives the same row, value for value
     assert flat_metrics(json.loads(json.dumps(s))) == flat
     # a short run has no late windows
-    short = flat_metrics(summarize(*synthetic(t_end=12.0)))
+    names, data = synthetic(t_end=12.0)
+    short = flat_metrics(summarize(names, data, BUSES))
     assert short["p_e_rms_45_60"] is None and short["a_s_min_15_60"] is None
     assert short["p_e_rms_0_10"] is not None
+
+
+def test_the_actuators_and_their_units_are_the_buses():
+    """Whatever the buses call the actuators and their units, the summary and
+    its flat row follow them; a column on no bus is no actuator."""
+    names, data = synthetic(t_end=12.0)
+    names = ["thrust" if n == "T_m" else n for n in names]
+    buses = Buses(("thrust", "a_s"), BUSES.measurement, {"thrust": "kN", "a_s": "deg"}, "renamed buses")
+    s = summarize(names, data, buses)
+    assert list(s["actuators"]) == ["thrust", "a_s"]
+    assert (s["actuators"]["thrust"]["unit"], s["actuators"]["a_s"]["unit"]) == ("kN", "deg")
+    flat = flat_metrics(s)
+    assert flat["thrust_max"] == pytest.approx(81.0, rel=1e-3) and "T_t_max" not in flat
+    assert list(metrics(("thrust",)))[-4:] == ["thrust_min", "thrust_max", "thrust_min_15_60", "thrust_max_15_60"]
+    assert "| thrust |" in to_markdown(s) and "| kN |" in to_markdown(s)

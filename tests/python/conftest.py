@@ -82,7 +82,7 @@ def fmi3_fmus(repo_root) -> dict[str, str]:
 @pytest.fixture(scope="session")
 def heli_sim(repo_root) -> str:
     return _require(
-        repo_root / "target" / "release" / "heli-sim", "run cargo build --release -p heli first"
+        repo_root / "target" / "release" / "heli-sim", "run cargo build --release -p heli-sim first"
     )
 
 

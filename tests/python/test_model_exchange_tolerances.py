@@ -32,6 +32,7 @@ from heli_cosim.summary import p_e_norm, rotation_defect
 TOLERANCES = (1e-3, 1e-4, 1e-6)
 METHODS = ("RK45", "BDF")
 R_NAMES = [f"R_{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
+POSITION = ("p_x", "p_y", "p_z")
 
 
 def run(
@@ -67,9 +68,9 @@ def test_closed_loop_holds_at_default_tolerances(controller_fmu, plant_fmu, cosi
     t = data[:, names.index("t")]
     assert t[-1] == pytest.approx(60.0) and len(t) == len(cs_data)
     assert np.all(np.isfinite(data))
-    defect = rotation_defect(names, data)
+    defect = rotation_defect(names, data, R_NAMES)
     assert defect is not None and defect.max() < 1e-12  # R of a quaternion
-    pe, pe_cs = p_e_norm(names, data), p_e_norm(cs_names, cs_data)
+    pe, pe_cs = p_e_norm(names, data, POSITION), p_e_norm(cs_names, cs_data, POSITION)
     assert pe is not None and pe_cs is not None
     share = np.abs(pe - pe_cs) / (0.05 + 0.03 * pe_cs)
     if tol <= 1e-4:
@@ -90,7 +91,7 @@ def test_plant_alone_keeps_r_a_rotation_under_cvode(repo_root, fmu_name, rtol):
     )
     names = list(me.dtype.names)
     data = np.column_stack([me[n] for n in names])
-    defect = rotation_defect(names, data)
+    defect = rotation_defect(names, data, R_NAMES)
     assert defect is not None
     assert defect.max() < 1e-6, defect.max()  # measured 9e-16
     p_me = np.column_stack([me["p_x"], me["p_y"], me["p_z"]])

@@ -59,7 +59,7 @@ def test_the_fmu_container_of_the_ssp_flies_the_model_exchange_path(container_fm
     data = np.column_stack([result[n] for n in result.dtype.names])
     assert data[-1, 0] == pytest.approx(60.0) and np.all(np.isfinite(data))
     ref_names, ref_data, _, _ = me_60s_run
-    a = agreement(names, data, ref_names, ref_data, position=CONTAINER_POSITION)
+    a = agreement(names, data, ref_names, ref_data, CONTAINER_POSITION, ref_position=("p_x", "p_y", "p_z"))
     assert a.share.max() <= 1.0, a.worst  # measured 0.40 at 15 s
 
 

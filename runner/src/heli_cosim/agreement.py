@@ -18,7 +18,6 @@ from .errors import RunnerError
 PROBE_TIMES = tuple(3.0 + 4.0 * k for k in range(15))
 #: the tolerance: ABSOLUTE + RELATIVE ‖p_e‖ of the reference [m]
 ABSOLUTE, RELATIVE = 0.05, 0.03
-POSITION = ("p_x", "p_y", "p_z")
 TRACKING_ERROR = ("p_e_x", "p_e_y", "p_e_z")
 
 
@@ -60,13 +59,15 @@ def agreement(
     data: np.ndarray,
     ref_names: Sequence[str],
     ref_data: np.ndarray,
+    position: Sequence[str],
     times: Sequence[float] = PROBE_TIMES,
-    position: Sequence[str] = POSITION,
+    ref_position: Sequence[str] | None = None,
 ) -> Agreement:
     """The run (`names`, `data`; its position in the columns `position`) against
-    the reference (which also records the controller's p_e) at `times`."""
+    the reference (which also records the controller's p_e; its position in
+    `ref_position`, else `position`) at `times`."""
     p = rows_at(names, data, times, position)
-    p_ref = rows_at(ref_names, ref_data, times, POSITION)
+    p_ref = rows_at(ref_names, ref_data, times, position if ref_position is None else ref_position)
     p_e_ref = rows_at(ref_names, ref_data, times, TRACKING_ERROR)
     distance = np.linalg.norm(p - p_ref, axis=1)
     share = distance / (ABSOLUTE + RELATIVE * np.linalg.norm(p_e_ref, axis=1))
@@ -83,10 +84,12 @@ def cosim_agreement(
 ) -> Agreement:
     """The default experiment in Co-Simulation at `step` (and `input_derivatives`,
     as heli-cosim takes them) against `reference` (names, data) at the probe times."""
+    from .connections import Buses, load_side
     from .cosim import run_cosim
 
     # every probe time is a whole second, and so a communication point of every step that divides 1 s
     names, data = run_cosim(
         controller, plant, step=step, output_interval=1.0, params=list(params), input_derivatives=input_derivatives
     )
-    return agreement(names, data, *reference)
+    position = Buses.of_plant(load_side(plant, "plant")).measured.position
+    return agreement(names, data, *reference, position)

@@ -10,7 +10,8 @@ from __future__ import annotations
 import os
 import xml.etree.ElementTree as ET
 import zipfile
-from collections.abc import Container
+from collections.abc import Container, Sequence
+from dataclasses import dataclass
 
 from .errors import RunnerError
 from .fmi import FmiVersion
@@ -65,3 +66,41 @@ def read_terminals(path: str, version: FmiVersion, variables: Container[str], wh
                 raise RunnerError(f"{what}: {entry}: terminal {name} has member {m!r}, which names no variable")
         terminals[name] = members
     return terminals
+
+
+#: The measured state's layout on its bus (heli-bus's contract): position,
+#: velocity, the rotation R row by row, the body rate.
+MEASURED_LAYOUT = (("position", 3), ("velocity", 3), ("rotation", 9), ("rate", 3))
+
+
+@dataclass(frozen=True)
+class Measured:
+    """The names of the measured state on its bus, part by part."""
+
+    position: tuple[str, ...]
+    velocity: tuple[str, ...]
+    #: the rotation R, row by row
+    rotation: tuple[str, ...]
+    rate: tuple[str, ...]
+
+    @classmethod
+    def of(cls, members: Sequence[str], what: str) -> Measured:
+        """The parts of the bus `members` (of `what`, for the message); a
+        RunnerError if they are not the measured state's layout."""
+        sizes = [n for _, n in MEASURED_LAYOUT]
+        if len(members) != sum(sizes):
+            layout = ", ".join(f"{part} ({n})" for part, n in MEASURED_LAYOUT)
+            raise RunnerError(
+                f"{what}: the measurement bus has {len(members)} members ({', '.join(members) or 'none'}), "
+                f"not the measured state's {sum(sizes)}: {layout}"
+            )
+        parts, k = [], 0
+        for n in sizes:
+            parts.append(tuple(members[k : k + n]))
+            k += n
+        return cls(*parts)
+
+    @property
+    def members(self) -> tuple[str, ...]:
+        """Every member, in bus order."""
+        return self.position + self.velocity + self.rotation + self.rate

@@ -91,12 +91,14 @@ def write_comparison(runs: Sequence[FlownRun], out: str) -> list[str]:
 def comparison_figure(runs: Sequence[FlownRun], path: str) -> str:
     """Position errors (top) and attitude errors (bottom), a column per run (the
     paper's Figures 3 and 4 side by side), on one time axis."""
+    from .connections import contract
     from .plots import draw_attitude_error, draw_position_error, plt, units_of
 
     fig, axes = plt.subplots(2, len(runs), figsize=(6.2 * len(runs), 7), sharex=True, squeeze=False)
     for k, r in enumerate(runs):
         units = units_of(r.setup.controller, r.setup.plant)
-        draw_position_error(axes[0, k], r.names, r.data, units)
+        position = contract(r.setup.controller, r.setup.plant).measured.position
+        draw_position_error(axes[0, k], r.names, r.data, units, position)
         draw_attitude_error(axes[1, k], r.names, r.data, units)
         axes[0, k].set_title(f"{r.label}: position tracking error")
         axes[1, k].set_title(f"{r.label}: attitude tracking error")

@@ -16,7 +16,7 @@ import functools
 from dataclasses import dataclass, field
 from typing import Any
 
-from .buses import read_terminals
+from .buses import Measured, read_terminals
 from .errors import MissingVariablesError, RunnerError
 from .fmi import FmiVersion, Variable, is_real
 
@@ -58,6 +58,23 @@ class Side:
         if self.path is None:
             raise RunnerError(f"the {self.role} model description has no FMU to read its buses from")
         return read_terminals(self.path, self.fmi_version, self.by_name, f"{self.role} FMU {self.path}")
+
+    def unit(self, name: str) -> str:
+        """The unit of the variable `name` as its model description gives it
+        (its own, or its declared type's); "" for none."""
+        v = self.by_name[name]
+        u = v.unit
+        if u is None and v.declaredType is not None:
+            u = getattr(v.declaredType, "unit", None)
+        return u or ""
+
+    def members(self, causality: str) -> tuple[str, ...]:
+        """The members of its terminals that are its variables of `causality`,
+        in terminal order (a plant's measured state: its outputs; its
+        actuators: its inputs)."""
+        return tuple(
+            m for members in self.terminals.values() for m in members if self.by_name[m].causality == causality
+        )
 
     @property
     def parameters(self) -> dict[str, Variable]:
@@ -146,27 +163,57 @@ class Connections:
 
 
 @dataclass(frozen=True)
-class Contract:
+class Buses:
+    """What a plant's buses carry, as its archive declares them: the
+    actuators it takes, the state it gives to be measured, their units."""
+
+    #: the plant inputs the controller drives, in bus order
+    actuators: tuple[str, ...]
+    #: the plant outputs the controller measures, in bus order
+    measurement: tuple[str, ...]
+    #: name -> unit ("" for none) of each actuator and measured variable
+    units: dict[str, str]
+    #: for messages: the FMUs the buses were read from
+    what: str
+
+    @classmethod
+    def of_plant(cls, plant: Side) -> Buses:
+        """The plant's own terminals: its inputs on them are the actuators,
+        its outputs the measured state."""
+        actuators, measurement = plant.members("input"), plant.members("output")
+        units = {n: plant.unit(n) for n in actuators + measurement}
+        return cls(actuators, measurement, units, f"{plant.role} FMU {plant.path}")
+
+    @functools.cached_property
+    def measured(self) -> Measured:
+        """The measured state part by part; a RunnerError if the bus is not its layout."""
+        return Measured.of(self.measurement, self.what)
+
+
+@dataclass(frozen=True)
+class Contract(Buses):
     """What the two FMUs' buses ask of the loop."""
 
     #: controller inputs on a bus the plant is no end of (the external reference): not required
-    external: frozenset[str]
-    #: plant inputs the controller must drive (its outputs on a bus both are ends of), in bus order
-    actuators: tuple[str, ...]
+    external: frozenset[str] = frozenset()
 
 
 def contract(controller: Side, plant: Side) -> Contract:
     """The pair's contract from both FMUs' terminals: a bus both declare
     connects them (the controller's outputs on it are the plant's required
-    inputs, and the plant's inputs on it too); a bus of the controller's
-    alone comes from outside."""
+    inputs, and the plant's inputs on it too; the plant's outputs on it are
+    the measured state); a bus of the controller's alone comes from outside."""
     ours, theirs = controller.terminals, plant.terminals
     external = frozenset(m for name, members in ours.items() if name not in theirs for m in members)
     actuators: list[str] = []
+    measurement: list[str] = []
     for name in (n for n in ours if n in theirs):
         for side, members, causality in ((controller, ours[name], "output"), (plant, theirs[name], "input")):
             actuators += [m for m in members if side.by_name[m].causality == causality and m not in actuators]
-    return Contract(external, tuple(actuators))
+        measurement += [m for m in theirs[name] if plant.by_name[m].causality == "output" and m not in measurement]
+    units = {n: plant.unit(n) if n in plant.by_name else controller.unit(n) for n in actuators + measurement}
+    what = f"controller FMU {controller.path} and plant FMU {plant.path}"
+    return Contract(tuple(actuators), tuple(measurement), units, what, external)
 
 
 def build_connections(controller: Side, plant: Side) -> Connections:

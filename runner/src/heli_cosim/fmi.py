@@ -37,6 +37,10 @@ class Variable(Protocol):
     causality: str
     variability: str
     start: Any
+    description: str | None
+    #: its unit, or None: then its declared type's (FMI 2.0's and 3.0's TypeDefinitions)
+    unit: str | None
+    declaredType: Any
 
 
 def is_real(v: Variable) -> bool:

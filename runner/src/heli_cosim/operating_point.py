@@ -40,6 +40,8 @@ class OperatingPoint:
     def __init__(self, path: str, role: str, parameters: Mapping[str, float] | None = None):
         side = load_side(path, role)
         md = side.md
+        #: its model description and archive, as the runner reads them
+        self.side = side
         self.role, self.path = role, path
         self.what = f"{role} FMU {path}"
         self.variables: dict[str, Variable] = side.by_name

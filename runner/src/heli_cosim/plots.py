@@ -15,21 +15,15 @@ from matplotlib.axes import Axes  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from .connections import Side  # noqa: E402
-from .summary import AXES, column, e_R_norm, vector  # noqa: E402
+from .summary import AXES, column, columns, e_R_norm, vector  # noqa: E402
 
 COLORS = {"x": "tab:blue", "y": "tab:orange", "z": "tab:green"}
-DEFAULT_UNITS = {
-    "p_": "m",
-    "p_c_": "m",
-    "p_e_": "m",
-    "e_R_": "1",
-    "sigma_hat_": "m/s²",
-    "zeta_hat_": "N m",
-}
 
 
-def _unit(units: dict[str, str] | None, prefix: str) -> str:
-    u = (units or {}).get(prefix + "x") or DEFAULT_UNITS.get(prefix, "")
+def _unit(units: dict[str, str], prefix: str) -> str:
+    """The unit of the signal `prefix`x as the model descriptions give it
+    (`units_of`), written for a label."""
+    u = units.get(prefix + "x", "")
     return {"m/s2": "m/s²", "N.m": "N m", "": "1"}.get(u, u)
 
 
@@ -51,9 +45,10 @@ def _components(ax: Axes, t: np.ndarray, v: np.ndarray, symbol: str, unit: str, 
     ax.legend(loc="best", fontsize=8)
 
 
-def draw_trajectory(ax: Any, names: Sequence[str], data: np.ndarray) -> None:
-    """On a 3D axes (mpl_toolkits' Axes3D, which add_subplot types as Axes)."""
-    p, pc = vector(names, data, "p_"), vector(names, data, "p_c_")
+def draw_trajectory(ax: Any, names: Sequence[str], data: np.ndarray, position: Sequence[str]) -> None:
+    """The measured `position` and the reference p_c, on a 3D axes
+    (mpl_toolkits' Axes3D, which add_subplot types as Axes)."""
+    p, pc = columns(names, data, position), vector(names, data, "p_c_")
     if pc is not None:
         ax.plot(pc[:, 0], pc[:, 1], pc[:, 2], "k--", lw=1.0, label="reference $p_c$")
     if p is not None:
@@ -67,19 +62,18 @@ def draw_trajectory(ax: Any, names: Sequence[str], data: np.ndarray) -> None:
 
 
 def draw_position_error(
-    ax: Axes, names: Sequence[str], data: np.ndarray, units: dict[str, str] | None = None
+    ax: Axes, names: Sequence[str], data: np.ndarray, units: dict[str, str], position: Sequence[str]
 ) -> None:
+    """p_e, or the measured `position` less p_c."""
     v = vector(names, data, "p_e_")
     if v is None:
-        p, pc = vector(names, data, "p_"), vector(names, data, "p_c_")
+        p, pc = columns(names, data, position), vector(names, data, "p_c_")
         v = p - pc if p is not None and pc is not None else None
     if v is not None:
         _components(ax, data[:, 0], v, "$p_e$", _unit(units, "p_e_"), "Position tracking error")
 
 
-def draw_attitude_error(
-    ax: Axes, names: Sequence[str], data: np.ndarray, units: dict[str, str] | None = None
-) -> None:
+def draw_attitude_error(ax: Axes, names: Sequence[str], data: np.ndarray, units: dict[str, str]) -> None:
     v = vector(names, data, "e_R_")
     if v is not None:
         _components(ax, data[:, 0], v, "$e_R$", _unit(units, "e_R_"), "Attitude tracking error")
@@ -105,8 +99,8 @@ def draw_sigma(
     ax: Axes,
     names: Sequence[str],
     data: np.ndarray,
+    units: dict[str, str],
     kappa_f: dict[str, float] | None = None,
-    units: dict[str, str] | None = None,
 ) -> None:
     v = vector(names, data, "sigma_hat_")
     if v is None:
@@ -122,7 +116,7 @@ def draw_sigma(
         ax.legend(loc="best", fontsize=8)
 
 
-def draw_zeta(ax: Axes, names: Sequence[str], data: np.ndarray, units: dict[str, str] | None = None) -> None:
+def draw_zeta(ax: Axes, names: Sequence[str], data: np.ndarray, units: dict[str, str]) -> None:
     v = vector(names, data, "zeta_hat_")
     if v is not None:
         _components(ax, data[:, 0], v, r"$\hat\varsigma$", _unit(units, "zeta_hat_"),
@@ -133,10 +127,12 @@ def make_plots(
     names: Sequence[str],
     data: np.ndarray,
     out_dir: str,
+    units: dict[str, str],
+    position: Sequence[str],
     kappa_f: dict[str, float] | None = None,
-    units: dict[str, str] | None = None,
 ) -> list[str]:
-    """Write the six figures and results.png into out_dir; returns the paths."""
+    """Write the six figures and results.png into out_dir; returns the paths.
+    `units`: name -> unit (`units_of`); `position`: the measured position's names."""
     names = list(names)
     os.makedirs(out_dir, exist_ok=True)
     written: list[str] = []
@@ -149,14 +145,14 @@ def make_plots(
         written.append(path)
 
     fig = plt.figure(figsize=(7, 6))
-    draw_trajectory(fig.add_subplot(projection="3d"), names, data)
+    draw_trajectory(fig.add_subplot(projection="3d"), names, data, position)
     save(fig, "trajectory_3d.png")
 
     singles: list[tuple[str, Callable[[Axes], None]]] = [
-        ("position_error.png", lambda ax: draw_position_error(ax, names, data, units)),
+        ("position_error.png", lambda ax: draw_position_error(ax, names, data, units, position)),
         ("attitude_error.png", lambda ax: draw_attitude_error(ax, names, data, units)),
         ("eR_norm.png", lambda ax: draw_eR_norm(ax, names, data)),
-        ("sigma_hat.png", lambda ax: draw_sigma(ax, names, data, kappa_f, units)),
+        ("sigma_hat.png", lambda ax: draw_sigma(ax, names, data, units, kappa_f)),
         ("zeta_hat.png", lambda ax: draw_zeta(ax, names, data, units)),
     ]
     for fname, draw in singles:
@@ -165,7 +161,7 @@ def make_plots(
         save(fig, fname)
 
     fig = plt.figure(figsize=(16, 9))
-    draw_trajectory(fig.add_subplot(2, 3, 1, projection="3d"), names, data)
+    draw_trajectory(fig.add_subplot(2, 3, 1, projection="3d"), names, data, position)
     for i, (_, draw) in enumerate(singles):
         draw(fig.add_subplot(2, 3, i + 2))
     save(fig, "results.png")
@@ -174,15 +170,7 @@ def make_plots(
 
 def units_of(*sides: Side) -> dict[str, str]:
     """name -> unit from the model descriptions (for axis labels)."""
-    out: dict[str, str] = {}
-    for side in sides:
-        for v in side.md.modelVariables:
-            u = getattr(v, "unit", None)
-            if u is None and getattr(v, "declaredType", None) is not None:
-                u = getattr(v.declaredType, "unit", None)
-            if u:
-                out[v.name] = u
-    return out
+    return {v.name: side.unit(v.name) for side in sides for v in side.md.modelVariables if side.unit(v.name)}
 
 
 __all__ = ["make_plots", "units_of", "column"]

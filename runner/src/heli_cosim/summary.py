@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from .connections import Side
+from .connections import Buses, Side
 from .parameters import Assignment, value_with_overrides
 
 #: the paper's scenario phases: lift, turn + figure-eight, settled, settled through the
@@ -20,8 +20,6 @@ PHASES = [(0.0, 10.0), (10.0, 30.0), (15.0, 30.0), (15.0, 60.0), (30.0, 60.0), (
 #: reference velocity commands the extremes of every run)
 SETTLED = (15.0, 60.0)
 AXES = ("x", "y", "z")
-ACTUATORS = ("T_m", "T_t", "a_s", "b_s")
-UNITS = {"T_m": "N", "T_t": "N", "a_s": "rad", "b_s": "rad"}
 
 
 def column(names: Sequence[str], data: np.ndarray, name: str) -> np.ndarray | None:
@@ -47,19 +45,28 @@ def e_R_norm(names: Sequence[str], data: np.ndarray) -> np.ndarray | None:
     return None if v is None else np.linalg.norm(v, axis=1)
 
 
-def p_e_norm(names: Sequence[str], data: np.ndarray) -> np.ndarray | None:
+def columns(names: Sequence[str], data: np.ndarray, wanted: Sequence[str]) -> np.ndarray | None:
+    """The columns `wanted`, side by side; None unless each is there."""
+    cols = [column(names, data, n) for n in wanted]
+    if any(c is None for c in cols):
+        return None
+    return np.column_stack([c for c in cols if c is not None])
+
+
+def p_e_norm(names: Sequence[str], data: np.ndarray, position: Sequence[str]) -> np.ndarray | None:
+    """‖p_e‖ per row: the controller's p_e, else the measured `position` less its p_c."""
     v = vector(names, data, "p_e_")
     if v is None:
-        p, pc = vector(names, data, "p_"), vector(names, data, "p_c_")
+        p, pc = columns(names, data, position), vector(names, data, "p_c_")
         if p is None or pc is None:
             return None
         v = p - pc
     return np.linalg.norm(v, axis=1)
 
 
-def rotation_defect(names: Sequence[str], data: np.ndarray, prefix: str = "") -> np.ndarray | None:
-    """max |RᵀR - I| per row of the nine ``R_ij`` columns (``prefix`` before each name)."""
-    cols = [column(names, data, f"{prefix}R_{i}{j}") for i in (1, 2, 3) for j in (1, 2, 3)]
+def rotation_defect(names: Sequence[str], data: np.ndarray, rotation: Sequence[str]) -> np.ndarray | None:
+    """max |RᵀR - I| per row of the nine columns `rotation` (R row by row)."""
+    cols = [column(names, data, n) for n in rotation]
     if any(c is None for c in cols):
         return None
     r = np.stack([c for c in cols if c is not None], axis=1).reshape(-1, 3, 3)
@@ -90,11 +97,13 @@ def _peak(t: np.ndarray, y: np.ndarray | None, mask: np.ndarray | None = None) -
 def summarize(
     names: Sequence[str],
     data: np.ndarray,
+    buses: Buses,
     wall_time: float | None = None,
     kappa_f: dict[str, float] | None = None,
     meta: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """Metrics of a run; every entry is JSON-serialisable (None where not available)."""
+    """Metrics of a run of a plant with `buses` (its actuators and measured
+    state by name); every entry is JSON-serialisable (None where not available)."""
     names = list(names)
     t = data[:, 0]
     t0, t1 = float(t[0]), float(t[-1])
@@ -115,7 +124,7 @@ def summarize(
             "below_1": bool(np.all(eR < 1.0)),
         }
 
-    pe = p_e_norm(names, data)
+    pe = p_e_norm(names, data, buses.measured.position)
     if pe is not None:
         phases = []
         spans = [("whole run", t0, t1)] + [
@@ -158,10 +167,10 @@ def summarize(
     act: dict[str, dict[str, Any]] = {}
     a, b = SETTLED
     settled = (t >= a - eps) & (t <= b + eps) if a >= t0 - eps and b <= t1 + eps else None
-    for name in ACTUATORS:
+    for name in buses.actuators:
         c = column(names, data, name)
         if c is not None:
-            act[name] = {"min": _f(np.min(c)), "max": _f(np.max(c)), "unit": UNITS[name]}
+            act[name] = {"min": _f(np.min(c)), "max": _f(np.max(c)), "unit": buses.units[name]}
             if settled is not None:
                 w = c[settled]
                 act[name]["settled"] = {"from": a, "to": b, "min": _f(np.min(w)), "max": _f(np.max(w))}
@@ -183,32 +192,44 @@ def _phase_key(a: float, b: float) -> str:
     return f"{a:g}_{b:g}".replace(".", "p")
 
 
-#: The summary as one flat row (a campaign's metric columns): name -> type
-#: ("float" or "bool"), in a fixed order. `flat_metrics` fills them.
-METRICS: dict[str, str] = {
-    "finite": "bool",
-    "e_R_peak": "float",
-    "e_R_peak_t": "float",
-    "e_R_peak_after_1s": "float",
-    "e_R_peak_after_1s_t": "float",
-    "e_R_below_1": "bool",
-    "p_e_rms_whole": "float",
-    "p_e_max_whole": "float",
-    **{f"p_e_{k}_{_phase_key(a, b)}": "float" for a, b in PHASES for k in ("rms", "max")},
-    "p_e_final": "float",
-    "p_e_z_final": "float",
-    **{f"sigma_hat_max_abs_{a}": "float" for a in AXES},
-    "sigma_hat_within_kappa": "bool",
-    **{f"zeta_hat_max_abs_{a}": "float" for a in AXES},
-    **{f"{n}_{k}": "float" for n in ACTUATORS for k in ("min", "max")},
-    **{f"{n}_{k}_{_phase_key(*SETTLED)}": "float" for n in ACTUATORS for k in ("min", "max")},
-}
+#: The metrics that are yes or no; every other is a float.
+BOOL_METRICS = frozenset({"finite", "e_R_below_1", "sigma_hat_within_kappa"})
+
+
+def metric_kind(name: str) -> str:
+    """"bool" or "float": the type of the metric `name`."""
+    return "bool" if name in BOOL_METRICS else "float"
+
+
+def metrics(actuators: Sequence[str]) -> dict[str, str]:
+    """The summary as one flat row (a campaign's metric columns) of a plant
+    with `actuators`: name -> type ("float" or "bool"), in a fixed order.
+    `flat_metrics` fills them."""
+    names = [
+        "finite",
+        "e_R_peak",
+        "e_R_peak_t",
+        "e_R_peak_after_1s",
+        "e_R_peak_after_1s_t",
+        "e_R_below_1",
+        "p_e_rms_whole",
+        "p_e_max_whole",
+        *(f"p_e_{k}_{_phase_key(a, b)}" for a, b in PHASES for k in ("rms", "max")),
+        "p_e_final",
+        "p_e_z_final",
+        *(f"sigma_hat_max_abs_{a}" for a in AXES),
+        "sigma_hat_within_kappa",
+        *(f"zeta_hat_max_abs_{a}" for a in AXES),
+        *(f"{n}_{k}" for n in actuators for k in ("min", "max")),
+        *(f"{n}_{k}_{_phase_key(*SETTLED)}" for n in actuators for k in ("min", "max")),
+    ]
+    return {n: metric_kind(n) for n in names}
 
 
 def flat_metrics(s: dict[str, Any]) -> dict[str, Any]:
-    """The `METRICS` of a summary (as `summarize` returns it, or read back from
-    summary.json); None where the run has no such value."""
-    out: dict[str, Any] = dict.fromkeys(METRICS)
+    """The `metrics` of a summary (as `summarize` returns it, or read back from
+    summary.json), of the actuators it has; None where the run has no such value."""
+    out: dict[str, Any] = dict.fromkeys(metrics(list(s.get("actuators") or {})))
     out["finite"] = s.get("finite")
     e = s.get("e_R_norm")
     if e:

@@ -1,7 +1,7 @@
 """heli-trim: the equilibrium of a plant FMU in hover or in steady straight
 flight at a given earth-frame velocity and heading (climb included).
 
-The unknowns are the rotor commands T_m, T_t, a_s, b_s, the roll φ and pitch θ
+The unknowns are the rotor commands (the plant's actuators), the roll φ and pitch θ
 (ZYX Euler, the heading ψ given) and any continuous state of the plant beyond
 p, v, q, ω (the hi-fi plant's flapping and thrust states). The equations are
 der(v) = 0, der(ω) = 0 and the derivatives of those extra states, at
@@ -9,7 +9,9 @@ v = the flight velocity and ω = 0; der(p) = v and der(q) = 0 then hold by
 themselves. Newton's method on the FMU's derivatives, with the Jacobian from
 the FMU's own fmi2/fmi3GetDirectionalDerivative (φ and θ through the exact
 ∂q/∂φ, ∂q/∂θ of the quaternion of the Euler angles), for FMI 2.0 and 3.0
-plants alike. The command is heli_cosim.cli.trim."""
+plants alike. The names of the commands and of p, v and ω are the plant's
+buses' (its archive's terminals), their units its model description's.
+The command is heli_cosim.cli.trim."""
 
 from __future__ import annotations
 
@@ -19,24 +21,37 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .connections import Buses
 from .errors import RunnerError
 from .operating_point import OperatingPoint
 
-#: The plant interface's rotor commands, the trim's input unknowns.
-COMMANDS = ("T_m", "T_t", "a_s", "b_s")
-POSITION = ("p_x", "p_y", "p_z")
-VELOCITY = ("v_x", "v_y", "v_z")
+#: The plant interface's attitude states: the quaternion q (w, x, y, z) of
+#: the R its measurement bus carries.
 QUATERNION = ("q_w", "q_x", "q_y", "q_z")
-RATE = ("omega_x", "omega_y", "omega_z")
-#: The states every plant of the interface has (p, v, q, ω).
-BODY_STATES = POSITION + VELOCITY + QUATERNION + RATE
 
 #: The residual a trim must reach (max |derivative| of the equations).
 TOLERANCE = 1e-10
 MAX_ITERATIONS = 50
 
-#: Limit parameters a plant may have: a command beyond one cannot be trimmed.
-LIMITS = {"T_m": "T_m_max", "T_t": "T_t_max", "a_s": "flap_max", "b_s": "flap_max"}
+
+@dataclass(frozen=True)
+class PlantInterface:
+    """The plant interface in one plant FMU, named by its buses: the rotor
+    commands (its actuators, the trim's input unknowns) and the body states
+    p, v, q, ω (its measured p, v, ω and the quaternion)."""
+
+    commands: tuple[str, ...]
+    position: tuple[str, ...]
+    velocity: tuple[str, ...]
+    rate: tuple[str, ...]
+    #: the plant's continuous states beyond p, v, q, ω
+    extra: tuple[str, ...]
+    #: the command -> its unit
+    units: dict[str, str]
+
+    @property
+    def body_states(self) -> tuple[str, ...]:
+        return self.position + self.velocity + QUATERNION + self.rate
 
 
 class TrimError(RunnerError):
@@ -121,20 +136,23 @@ class Trim:
         return quaternion_of_euler(self.phi, self.theta, self.psi)
 
     def state_vector(
-        self, plant: OperatingPoint, position: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0)
+        self,
+        plant: OperatingPoint,
+        interface: PlantInterface,
+        position: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0),
     ) -> np.ndarray:
         """The plant's continuous states at this trim, at `position`."""
-        values = dict(zip(POSITION, position))
-        values.update(zip(VELOCITY, self.flight.velocity))
+        values = dict(zip(interface.position, position))
+        values.update(zip(interface.velocity, self.flight.velocity))
         values.update(zip(QUATERNION, self.quaternion()))
-        values.update(dict.fromkeys(RATE, 0.0))
+        values.update(dict.fromkeys(interface.rate, 0.0))
         values.update(self.states)
         return np.array([values[n] for n in plant.state_names])
 
-    def to_json(self, plant_path: str) -> dict[str, object]:
+    def to_json(self, plant_path: str, interface: PlantInterface) -> dict[str, object]:
         return {
             "plant": plant_path,
-            "velocity": dict(zip(VELOCITY, self.flight.velocity)),
+            "velocity": dict(zip(interface.velocity, self.flight.velocity)),
             "inputs": dict(self.inputs),
             "attitude": {"phi": self.phi, "theta": self.theta, "psi": self.psi},
             "states": dict(self.states),
@@ -143,21 +161,35 @@ class Trim:
         }
 
 
-def check_interface(plant: OperatingPoint) -> list[str]:
-    """The plant's states beyond p, v, q, ω; an error if it lacks the interface."""
-    missing = [n for n in BODY_STATES if n not in plant.state_names]
-    missing += [n for n in COMMANDS if n not in plant.input_names]
+def check_interface(plant: OperatingPoint) -> PlantInterface:
+    """The plant interface as the plant's buses name it; an error if it lacks it."""
+    buses = Buses.of_plant(plant.side)
+    measured = buses.measured
+    commands = buses.actuators
+    body = measured.position + measured.velocity + QUATERNION + measured.rate
+    missing = [n for n in body if n not in plant.state_names]
+    missing += [n for n in commands if n not in plant.input_names]
     if missing:
         raise RunnerError(
             f"{plant.what} lacks the plant interface (states p, v, q, omega and inputs "
-            f"T_m, T_t, a_s, b_s): no {', '.join(missing)}"
+            f"{', '.join(commands)}): no {', '.join(missing)}"
         )
     if not plant.provides_directional_derivative:
         raise RunnerError(
             f"{plant.what} does not provide directional derivatives in Model Exchange: "
             "the trim needs its exact Jacobian"
         )
-    return [n for n in plant.state_names if n not in BODY_STATES]
+    extra = tuple(n for n in plant.state_names if n not in body)
+    units = {n: buses.units[n] for n in commands}
+    return PlantInterface(commands, measured.position, measured.velocity, measured.rate, extra, units)
+
+
+def limits(plant: OperatingPoint, command: str) -> list[str]:
+    """The plant's parameters that bound `command`: those its model
+    description calls a limit of |command| (the hi-fi plant's T_m_max,
+    flap_max): a command beyond one cannot be trimmed."""
+    described = ((name, v.description or "") for name, v in plant.variables.items() if v.causality == "parameter")
+    return [name for name, text in described if "limit" in text and f"|{command}|" in text]
 
 
 class TrimProblem:
@@ -166,17 +198,19 @@ class TrimProblem:
     def __init__(self, plant: OperatingPoint, flight: Flight):
         self.plant = plant
         self.flight = flight
-        self.extra = check_interface(plant)
-        self.unknowns = [*COMMANDS, "phi", "theta", *self.extra]
+        self.interface = interface = check_interface(plant)
+        self.commands = interface.commands
+        self.extra = interface.extra
+        self.unknowns = [*self.commands, "phi", "theta", *self.extra]
         state_der = dict(zip(plant.state_names, plant.derivative_names))
-        self.equations = [state_der[n] for n in (*VELOCITY, *RATE, *self.extra)]
-        self.position = plant.reals(POSITION)
+        self.equations = [state_der[n] for n in (*interface.velocity, *interface.rate, *self.extra)]
+        self.position = plant.reals(interface.position)
 
     def trim_at(self, z: np.ndarray) -> Trim:
-        n = len(COMMANDS)
+        n = len(self.commands)
         return Trim(
             self.flight,
-            inputs=dict(zip(COMMANDS, (float(v) for v in z[:n]))),
+            inputs=dict(zip(self.commands, (float(v) for v in z[:n]))),
             phi=float(z[n]),
             theta=float(z[n + 1]),
             states=dict(zip(self.extra, (float(v) for v in z[n + 2 :]))),
@@ -184,8 +218,8 @@ class TrimProblem:
 
     def set_point(self, z: np.ndarray) -> None:
         trim = self.trim_at(z)
-        self.plant.set_reals(COMMANDS, z[: len(COMMANDS)])
-        self.plant.set_states(trim.state_vector(self.plant, self.position))
+        self.plant.set_reals(self.commands, z[: len(self.commands)])
+        self.plant.set_states(trim.state_vector(self.plant, self.interface, self.position))
 
     def residual(self, z: np.ndarray) -> np.ndarray:
         self.set_point(z)
@@ -194,9 +228,9 @@ class TrimProblem:
     def jacobian(self, z: np.ndarray) -> np.ndarray:
         """∂residual/∂z at `z`, exact: the FMU's directional derivatives."""
         self.set_point(z)
-        n = len(COMMANDS)
+        n = len(self.commands)
         d_phi, d_theta = quaternion_euler_partials(float(z[n]), float(z[n + 1]), self.flight.heading)
-        columns = [self.plant.directional_derivative(self.equations, [c], [1.0]) for c in COMMANDS]
+        columns = [self.plant.directional_derivative(self.equations, [c], [1.0]) for c in self.commands]
         columns += [self.plant.directional_derivative(self.equations, QUATERNION, d) for d in (d_phi, d_theta)]
         columns += [self.plant.directional_derivative(self.equations, [s], [1.0]) for s in self.extra]
         return np.column_stack(columns)
@@ -204,14 +238,13 @@ class TrimProblem:
     def initial_guess(self) -> np.ndarray:
         """Level attitude, the plant's input starts, the extra states as they are."""
         current = dict(zip(self.plant.state_names, self.plant.states()))
-        return np.array([*self.plant.reals(COMMANDS), 0.0, 0.0, *(current[s] for s in self.extra)])
+        return np.array([*self.plant.reals(self.commands), 0.0, 0.0, *(current[s] for s in self.extra)])
 
     def beyond_limits(self, z: np.ndarray) -> list[str]:
         """Commands of `z` outside a limit parameter of the plant, described."""
         out = []
-        for i, name in enumerate(COMMANDS):
-            limit = LIMITS[name]
-            if limit in self.plant.variables:
+        for i, name in enumerate(self.commands):
+            for limit in limits(self.plant, name):
                 bound = float(self.plant.reals([limit])[0])
                 if bound > 0 and abs(z[i]) >= bound:
                     out.append(f"{name} = {z[i]:.6g} reaches {limit} = {bound:g}")
@@ -262,11 +295,10 @@ def trim_plant(path: str, flight: Flight, parameters: dict[str, float] | None = 
         raise
 
 
-def table(trim: Trim, plant_path: str) -> str:
-    units = {"T_m": "N", "T_t": "N", "a_s": "rad", "b_s": "rad"}
+def table(trim: Trim, plant_path: str, interface: PlantInterface) -> str:
     lines = [f"trim of {plant_path}: {trim.flight.describe()}"]
     for name, value in trim.inputs.items():
-        lines.append(f"  {name:<10} {value:>14.9f} {units[name]}")
+        lines.append(f"  {name:<10} {value:>14.9f} {interface.units[name]}")
     for name, value in (("phi", trim.phi), ("theta", trim.theta), ("psi", trim.psi)):
         lines.append(f"  {name:<10} {value:>14.9f} rad")
     for name, value in trim.states.items():

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
-from ..summary import METRICS
+from ..summary import metric_kind
 from .spec import Campaign
 from .worker import BROKEN
 
@@ -51,7 +51,7 @@ def make_figures(c: Campaign, table: pa.Table, out_dir: str) -> list[str]:
     cols = _columns(table)
     broken = cols["status"] == BROKEN
     # the numeric metrics this campaign has values of (a 10 s run has no 45-60 s window)
-    metrics = [m for m in c.metrics if METRICS[m] == "float" and np.isfinite(cols[m]).any()]
+    metrics = [m for m in c.metrics if metric_kind(m) == "float" and np.isfinite(cols[m]).any()]
     written: list[str] = []
     if not metrics:  # every run broken before it had any (nothing to draw)
         return written

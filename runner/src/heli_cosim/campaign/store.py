@@ -25,7 +25,7 @@ import pyarrow.parquet as pq
 
 from ..errors import RunnerError
 from ..files import sha256_of
-from ..summary import METRICS
+from ..summary import metric_kind
 from .spec import Campaign, CampaignError
 from .worker import ChunkResult, FmuFile, owned_dir
 
@@ -37,7 +37,7 @@ def schema(c: Campaign) -> pa.Schema:
     status and message, wall time, worker, the SHA-256 of the FMUs flown."""
     fields = [pa.field("run_id", pa.int64()), pa.field("seed", pa.int64())]
     fields += [pa.field(a.name, ARROW_TYPES[a.type]) for a in c.axes]
-    fields += [pa.field(m, pa.bool_() if METRICS[m] == "bool" else pa.float64()) for m in c.metrics]
+    fields += [pa.field(m, pa.bool_() if metric_kind(m) == "bool" else pa.float64()) for m in c.metrics]
     fields += [
         pa.field("status", pa.string()),
         pa.field("message", pa.string()),

@@ -10,7 +10,7 @@ before any run. Every error names the file, the line and the key.
                   { distribution = "uniform" | "log-uniform", low, high } |
                   { distribution = "normal", mean, std }   (drawn per sample)
     [sampling]    samples (draws of the random parameters), seed
-    [metrics]     keep = [names of heli_cosim.summary.METRICS]
+    [metrics]     keep = [names of heli_cosim.summary.metrics(the pair's actuators)]
     [limits]      METRIC = limit: a finished run whose metric reaches it is broken
     [traces]      interval, variables
     [figures]     maps = [metrics mapped over a two-parameter grid]
@@ -27,13 +27,13 @@ import sys
 from collections.abc import Callable, Iterator
 from typing import Any
 
-from ..connections import Side, load_side
+from ..connections import Side, contract, load_side
 from ..errors import RunnerError
 from ..fmi import FLOAT_TYPES, INTEGER_TYPES, Interface, Variable
 from ..instances import prepare
 from ..modelexchange import METHODS
 from ..parameters import Assignment, convert_value
-from ..summary import METRICS
+from ..summary import metrics as metrics_of
 from .spec import Axis, Campaign, CampaignError, Draw, Experiment, Traces, spec_value
 from .toml_lines import Where
 
@@ -171,15 +171,16 @@ def _check(path: str, text: str, doc: dict[str, Any], where: Where) -> Campaign:
     if seed < 0:
         raise where.error("sampling", "seed", f"must be >= 0, got {seed}")
 
+    known = metrics_of(contract(controller, plant).actuators)
     metrics_t = doc.get("metrics", {})
-    metrics = _names(where, "metrics", "keep", metrics_t["keep"], METRICS, "metric") if "keep" in metrics_t else list(
-        METRICS
+    metrics = _names(where, "metrics", "keep", metrics_t["keep"], known, "metric") if "keep" in metrics_t else list(
+        known
     )
 
     limits: dict[str, float] = {}
     for key, v in doc.get("limits", {}).items():
-        if METRICS.get(key) != "float":
-            numeric = ", ".join(k for k, t in METRICS.items() if t == "float")
+        if known.get(key) != "float":
+            numeric = ", ".join(k for k, t in known.items() if t == "float")
             raise where.error("limits", key, f"not a numeric metric (one of: {numeric})")
         limits[key] = float(_number(where, "limits", key, v))
 
@@ -205,7 +206,7 @@ def _check(path: str, text: str, doc: dict[str, Any], where: Where) -> Campaign:
 
     figures = doc.get("figures", {})
     maps = _names(where, "figures", "maps", figures["maps"], metrics, "kept metric") if "maps" in figures else [
-        m for m in metrics if METRICS[m] == "float"
+        m for m in metrics if known[m] == "float"
     ]
 
     campaign = Campaign(

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from ..connections import Side, load_side
+from ..connections import Side, contract, load_side
 from ..cosim import cosim_instances, intermediate_inputs
 from ..errors import RunnerError
 from ..files import sha256_of
@@ -279,9 +279,9 @@ def fly_one(
             message = message.replace(str(side.path), os.path.basename(str(side.path)))
         pair.discard()  # an FMU that returned an error is not reused
     else:
-        s = summarize(names, data, kappa_f=kappa_f(setup.controller, setup.assignments))
+        s = summarize(names, data, contract(controller, plant), kappa_f=kappa_f(setup.controller, setup.assignments))
         flat = flat_metrics(s)
-        metrics = {k: flat[k] for k in chunk.metrics}
+        metrics = {k: flat.get(k) for k in chunk.metrics}
         if not s["finite"]:
             status, message = BROKEN, "non-finite values in the results"
         else:

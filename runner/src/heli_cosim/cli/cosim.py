@@ -11,7 +11,7 @@ import time
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
-from ..connections import load_side
+from ..connections import contract, load_side
 from ..cosim import MAX_INPUT_DERIVATIVES
 from ..errors import RunnerError
 from ..fmi import FmiVersion, Interface
@@ -206,13 +206,15 @@ def _fly(
     os.makedirs(args.out, exist_ok=True)
     csv_path = os.path.join(args.out, "closed_loop.csv")
     write_csv(names, data, csv_path)
-    summary = summarize(names, data, wall_time=wall, kappa_f=kappa, meta=meta)
+    buses = contract(controller, plant)
+    summary = summarize(names, data, buses, wall_time=wall, kappa_f=kappa, meta=meta)
     write_summary(summary, args.out)
     written = [csv_path, os.path.join(args.out, "summary.json"), os.path.join(args.out, "summary.md")]
     if not args.no_plots:
         from ..plots import make_plots, units_of
 
-        written += make_plots(names, data, args.out, kappa_f=kappa, units=units_of(controller, plant))
+        units = units_of(controller, plant)
+        written += make_plots(names, data, args.out, units, buses.measured.position, kappa_f=kappa)
     from ..report.run import report_run
 
     run, report = report_run(args.out, chosen, setup, names, data, summary)

@@ -10,10 +10,11 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..connections import Buses
 from ..errors import RunnerError
 from ..linearize.closed_loop import open_closed_loop
 from ..linearize.files import write_matrices
-from ..linearize.modes import mode_table, modes
+from ..linearize.modes import groups, mode_table, modes
 from ..linearize.plant import linearize_plant
 from ..linearize.plot import plot_root_locus
 from ..linearize.sweep import sweep
@@ -103,17 +104,18 @@ def _linearize(args: argparse.Namespace) -> int:
         trim = solve(problem)
         lin = linearize_plant(plant)
         print(f"plant {args.plant} at {flight.describe()} (trim residual {trim.residual:.2e})")
-        print(mode_table(modes(lin.a, lin.states)))
+        names = groups(Buses.of_plant(plant.side).measured)
+        print(mode_table(modes(lin.a, lin.states, names)))
     extra: dict[str, np.ndarray] = {}
     if args.closed_loop:
         with option("--controller"):
             loop = open_closed_loop(args.controller, args.plant, params, sigma_hat)
         with loop:
             xp, xc, residual = loop.hover_equilibrium()
-            a_cl, names, _, _ = loop.jacobian(xp, xc)
+            a_cl, closed_loop_states, _, _ = loop.jacobian(xp, xc)
         print(f"closed loop with {args.controller} at hover (sigma_hat {args.sigma_hat}, residual {residual:.2e})")
-        print(mode_table(modes(a_cl, names)))
-        extra = {"A_closed_loop": a_cl, "closed_loop_states": np.array(names)}
+        print(mode_table(modes(a_cl, closed_loop_states, names)))
+        extra = {"A_closed_loop": a_cl, "closed_loop_states": np.array(closed_loop_states)}
         if sweep_spec:
             name, lo, hi, n = sweep_spec
             s = sweep(args.controller, args.plant, params, sigma_hat, name, np.linspace(lo, hi, n))

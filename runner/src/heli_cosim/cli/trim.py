@@ -39,11 +39,11 @@ def main(argv: Sequence[str] | None = None) -> int:
             with option("--plant"):
                 problem = TrimProblem(plant, flight)
             trim = solve(problem)
-        print(table(trim, args.plant))
+        print(table(trim, args.plant, problem.interface))
         if args.out:
             try:
                 with open(args.out, "w") as f:
-                    json.dump(trim.to_json(args.plant), f, indent=2)
+                    json.dump(trim.to_json(args.plant, problem.interface), f, indent=2)
                     f.write("\n")
             except OSError as e:
                 raise RunnerError(f"--out: {e}") from e

@@ -10,29 +10,28 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..connections import contract
 from ..errors import RunnerError
 from ..operating_point import OperatingPoint
-from ..trim import COMMANDS, QUATERNION, Flight, TrimError, TrimProblem, check_interface, solve
+from ..trim import QUATERNION, Flight, TrimError, TrimProblem, check_interface, solve
 from .plant import linearize_plant
 from .reduction import quaternion_product, reduction
 
-#: The plant outputs the controller measures.
-MEASUREMENT = (
-    "p_x", "p_y", "p_z", "v_x", "v_y", "v_z",
-    "R_11", "R_12", "R_13", "R_21", "R_22", "R_23", "R_31", "R_32", "R_33",
-    "omega_x", "omega_y", "omega_z",
-)  # fmt: skip
 SIGMA_HAT = ("sigma_hat_x", "sigma_hat_y", "sigma_hat_z")
 
 
 class ClosedLoop:
-    """Controller (reference = 2) and plant, both Model Exchange, connected by name."""
+    """Controller (reference = 2) and plant, both Model Exchange, connected by
+    name: the measured state (the plant outputs on the buses both declare)
+    to the controller, its commands (the actuators) to the plant."""
 
     def __init__(self, controller: OperatingPoint, plant: OperatingPoint, sigma_hat: Sequence[float]):
         self.ctrl, self.plant = controller, plant
-        self.extra = check_interface(plant)
-        missing = [n for n in MEASUREMENT if n not in controller.input_names or n not in plant.output_names]
-        missing += [n for n in COMMANDS if n not in controller.output_names]
+        self.interface = check_interface(plant)
+        buses = contract(controller.side, plant.side)
+        self.measurement, self.commands = buses.measurement, buses.actuators
+        missing = [n for n in self.measurement if n not in controller.input_names or n not in plant.output_names]
+        missing += [n for n in self.commands if n not in controller.output_names]
         if missing:
             raise RunnerError(
                 f"cannot close the loop of {controller.what} and {plant.what}: no {', '.join(missing)}"
@@ -55,25 +54,25 @@ class ClosedLoop:
     def set_point(self, xp: np.ndarray, xc: np.ndarray) -> np.ndarray:
         """States of both; the measurement to the controller, its commands to the plant."""
         self.plant.set_states(xp)
-        y = self.plant.reals(MEASUREMENT)
-        self.ctrl.set_reals(MEASUREMENT, y)
+        y = self.plant.reals(self.measurement)
+        self.ctrl.set_reals(self.measurement, y)
         self.ctrl.set_states(xc)
-        u = self.ctrl.reals(COMMANDS)
-        self.plant.set_reals(COMMANDS, u)
+        u = self.ctrl.reals(self.commands)
+        self.plant.set_reals(self.commands, u)
         return y
 
     def controller_response(self, y: np.ndarray, xc: np.ndarray) -> np.ndarray:
         """[commands, der(controller states)] at measurement y, controller states xc."""
-        self.ctrl.set_reals(MEASUREMENT, y)
+        self.ctrl.set_reals(self.measurement, y)
         self.ctrl.set_states(xc)
-        return np.concatenate([self.ctrl.reals(COMMANDS), self.ctrl.derivatives()])
+        return np.concatenate([self.ctrl.reals(self.commands), self.ctrl.derivatives()])
 
     def jacobian(self, xp: np.ndarray, xc: np.ndarray) -> tuple[np.ndarray, list[str], np.ndarray, np.ndarray]:
         """Reduced closed-loop A at (xp, xc), its state names, and E, P."""
         y0 = self.set_point(xp, xc)
         lin = linearize_plant(self.plant)
-        ny = [lin.outputs.index(n) for n in MEASUREMENT]
-        nu = [lin.inputs.index(n) for n in COMMANDS]
+        ny = [lin.outputs.index(n) for n in self.measurement]
+        nu = [lin.inputs.index(n) for n in self.commands]
         q0 = xp[[self.plant.state_names.index(n) for n in QUATERNION]]
         e, p, names = reduction(self.plant.state_names, q0, self.ctrl.state_names)
         nxp = self.plant.nx
@@ -86,7 +85,7 @@ class ClosedLoop:
         for j in range(directions.shape[1]):
             scale = max(float(np.max(np.abs(dy[:, j]))), float(np.max(np.abs(dxc[:, j]))))
             if scale == 0.0:  # a plant state the controller does not see
-                cols.append(np.zeros(len(COMMANDS) + self.ctrl.nx))
+                cols.append(np.zeros(len(self.commands) + self.ctrl.nx))
                 continue
             h = 1e-6 / scale
             up = self.controller_response(y0 + h * dy[:, j], xc + h * dxc[:, j])
@@ -94,7 +93,7 @@ class ClosedLoop:
             cols.append((up - down) / (2 * h))
         self.set_point(xp, xc)
         response = np.column_stack(cols)  # [du; dxc_dot] per reduced direction
-        du, dxc_dot = response[: len(COMMANDS)], response[len(COMMANDS) :]
+        du, dxc_dot = response[: len(self.commands)], response[len(self.commands) :]
         dxp_dot = lin.a_fmu @ directions[:nxp, :] + lin.b_fmu[:, nu] @ du
         a_full = np.vstack([dxp_dot, dxc_dot])
         return p @ a_full, names, e, p
@@ -129,7 +128,7 @@ class ClosedLoop:
         """The plant's hover trim, then the joint equilibrium from there
         (`equilibrium`): the states of both and the residual."""
         trim = solve(TrimProblem(self.plant, Flight()))
-        xp, xc = hover_start(self, trim.state_vector(self.plant))
+        xp, xc = hover_start(self, trim.state_vector(self.plant, self.interface))
         return self.equilibrium(xp, xc)
 
     @staticmethod
@@ -152,7 +151,7 @@ def hover_start(loop: ClosedLoop, xp: np.ndarray) -> tuple[np.ndarray, np.ndarra
     """The plant's hover trim `xp` moved to p_hover and the controller's filter at rest on its U."""
     p_hover = loop.ctrl.reals(["p_hover_x", "p_hover_y", "p_hover_z"])
     xp = xp.copy()
-    for k, n in enumerate(("p_x", "p_y", "p_z")):
+    for k, n in enumerate(loop.interface.position):
         xp[loop.plant.state_names.index(n)] = p_hover[k]
     xc = np.zeros(loop.ctrl.nx)
     x1 = [loop.ctrl.state_names.index(n) for n in ("filter_x1_x", "filter_x1_y", "filter_x1_z")]

@@ -9,17 +9,30 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Mode names by the state groups that dominate an eigenvector.
-GROUPS = {
-    "p_x": "position", "p_y": "position", "p_z": "height",
-    "v_x": "surge/sway", "v_y": "surge/sway", "v_z": "heave",
-    "dtheta_x": "roll/pitch", "dtheta_y": "roll/pitch", "omega_x": "roll/pitch", "omega_y": "roll/pitch",
-    "dtheta_z": "yaw", "omega_z": "yaw",
+from ..buses import Measured
+
+#: Mode names of the states on no bus: the minimal attitude, the hi-fi
+#: plant's rotor states, the controller's estimates.
+OWN_GROUPS = {
+    "dtheta_x": "roll/pitch", "dtheta_y": "roll/pitch", "dtheta_z": "yaw",
     "a_flap": "flapping", "b_flap": "flapping",
     "T_m_rotor": "main-rotor thrust lag", "T_t_rotor": "tail-rotor thrust lag",
     "sigma_hat_x": "adaptive sigma_hat", "sigma_hat_y": "adaptive sigma_hat", "sigma_hat_z": "adaptive sigma_hat",
     "zeta_hat_x": "adaptive zeta_hat", "zeta_hat_y": "adaptive zeta_hat", "zeta_hat_z": "adaptive zeta_hat",
 }  # fmt: skip
+
+
+def groups(measured: Measured) -> dict[str, str]:
+    """Mode names by the state groups that dominate an eigenvector: the
+    measured position (z: the height), velocity (z: heave) and body rate
+    (x, y: roll/pitch, z: yaw) by the plant's names, and `OWN_GROUPS`."""
+    (px, py, pz), (vx, vy, vz), (wx, wy, wz) = measured.position, measured.velocity, measured.rate
+    return {
+        px: "position", py: "position", pz: "height",
+        vx: "surge/sway", vy: "surge/sway", vz: "heave",
+        wx: "roll/pitch", wy: "roll/pitch", wz: "yaw",
+        **OWN_GROUPS,
+    }  # fmt: skip
 
 
 @dataclass
@@ -37,9 +50,10 @@ class Mode:
         return -self.eigenvalue.real / abs(self.eigenvalue) if self.eigenvalue != 0 else float("nan")
 
 
-def modes(a: np.ndarray, states: Sequence[str], neutral: float = 1e-7) -> list[Mode]:
+def modes(a: np.ndarray, states: Sequence[str], names: dict[str, str], neutral: float = 1e-7) -> list[Mode]:
     """Eigenvalues of `a` (one of each conjugate pair), named by the state
-    groups that carry most of the eigenvector; |λ| below `neutral` is an
+    groups (`names`: state -> group, see `groups`) that carry most of the
+    eigenvector; |λ| below `neutral` is an
     integrator (the eigenvectors of the defective zero eigenvalue name
     nothing)."""
     values, vectors = np.linalg.eig(a)
@@ -63,7 +77,7 @@ def modes(a: np.ndarray, states: Sequence[str], neutral: float = 1e-7) -> list[M
         v = np.abs(w * vectors[:, k])
         v = v / v.sum()
         for name, w in zip(states, v):
-            group = GROUPS.get(name, name)
+            group = names.get(name, name)
             weights[group] = weights.get(group, 0.0) + w
         ranked = sorted(weights.items(), key=lambda kv: -kv[1])
         name = ranked[0][0] if ranked[0][1] >= 0.6 else f"{ranked[0][0]} + {ranked[1][0]}"

@@ -11,11 +11,11 @@ from typing import Any
 
 import numpy as np
 
-from ..connections import Side
+from ..connections import Side, contract
 from ..files import sha256_of
 from ..instances import Setup
 from ..parameters import convert_value
-from ..summary import AXES, e_R_norm, vector
+from ..summary import AXES, columns, e_R_norm, vector
 from .page import TRACE_POINTS, envelope, esc, figure_div, page, stride, table, write
 from .table import summary_rows
 
@@ -68,6 +68,11 @@ class FlownRun:
     #: the FMUs' sides and the run's parameters
     setup: Setup
 
+    @property
+    def position(self) -> tuple[str, ...]:
+        """The measured position's columns, as the FMUs' buses name them."""
+        return contract(self.setup.controller, self.setup.plant).measured.position
+
     @classmethod
     def of(
         cls, label: str, setup: Setup, names: Sequence[str], data: np.ndarray, summary: dict[str, Any],
@@ -99,7 +104,7 @@ def trajectory_figure(runs: Sequence[FlownRun]) -> Any:
 
     fig = go.Figure()
     for k, r in enumerate(runs):
-        p, pc = vector(r.names, r.data, "p_"), vector(r.names, r.data, "p_c_")
+        p, pc = columns(r.names, r.data, r.position), vector(r.names, r.data, "p_c_")
         if k == 0 and pc is not None:
             s = stride(len(pc))
             fig.add_trace(go.Scatter3d(
@@ -150,7 +155,7 @@ def time_figure(runs: Sequence[FlownRun]) -> Any:
             else:
                 v = vector(r.names, r.data, what)
                 if v is None and what == "p_e_":
-                    p, pc = vector(r.names, r.data, "p_"), vector(r.names, r.data, "p_c_")
+                    p, pc = columns(r.names, r.data, r.position), vector(r.names, r.data, "p_c_")
                     v = p - pc if p is not None and pc is not None else None
                 series = [] if v is None else [(f"{what}{a}", v[:, i], COLORS[a]) for i, a in enumerate(AXES)]
             for name, y, color in series:
