@@ -623,6 +623,17 @@ fn run() -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
+    // Run by rustc as the Windows and macOS builds' linker (`toolchain`).
+    if let Ok(real) = std::env::var(fmu_link::LINKER_VAR) {
+        return match fmu_link::link(&real, std::env::args_os().skip(1)) {
+            Ok(status) if status.success() => ExitCode::SUCCESS,
+            Ok(status) => ExitCode::from(status.code().map_or(1, |c| c.clamp(1, 255) as u8)),
+            Err(e) => {
+                eprintln!("build-fmu (linking an FMU): {e}");
+                ExitCode::FAILURE
+            }
+        };
+    }
     match run() {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

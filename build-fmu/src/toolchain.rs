@@ -181,9 +181,18 @@ fn deployment_target(p: &Platform) -> &'static str {
     }
 }
 
+/// build-fmu itself, the linker of the Windows and macOS builds (the real
+/// one in `fmu_link::LINKER_VAR`): it links with rustc's export list less
+/// fmi-sys's `callback_log` (`fmu_link::link`).
+fn export_linker() -> Result<String, String> {
+    std::env::current_exe()
+        .map(|exe| exe.display().to_string())
+        .map_err(|e| format!("cannot find build-fmu's own path (it links the FMUs): {e}"))
+}
+
 /// The environment of the macOS build of `p`: `cargo zigbuild` (zig
 /// compiles fmi-sys's C shim and gives bindgen the headers), but linked by
-/// ld64.lld through scripts/fmu-link.sh, because zig's linker ignores
+/// ld64.lld through [`export_linker`], because zig's linker ignores
 /// rustc's export list (it would export the whole Rust runtime); lld
 /// honours it, names the dylib, and signs arm64 code ad hoc.
 fn darwin_toolchain(root: &Path, p: &Platform) -> Result<Env, String> {
@@ -200,7 +209,7 @@ fn darwin_toolchain(root: &Path, p: &Platform) -> Result<Env, String> {
     let stubs = macos_stubs(root, &zig_lib)?;
     let lld = rust_lld()?;
     let flags = [
-        format!("-Clinker={}", root.join("scripts/fmu-link.sh").display()),
+        format!("-Clinker={}", export_linker()?),
         "-Clinker-flavor=ld64.lld".into(),
         format!("-Clink-arg=-L{}", stubs.display()),
     ];
@@ -222,7 +231,7 @@ fn darwin_toolchain(root: &Path, p: &Platform) -> Result<Env, String> {
         ),
         (cargo_target_var(triple, "RUSTFLAGS"), flags.join(" ")),
         // rustc passes lld's `-flavor darwin` itself for this flavour.
-        ("HELI_FMU_LINKER".into(), lld.display().to_string()),
+        (fmu_link::LINKER_VAR.into(), lld.display().to_string()),
     ])
 }
 
@@ -238,11 +247,8 @@ pub fn toolchain(root: &Path, p: &Platform) -> Result<(&'static str, Env), Strin
                 "build",
                 vec![
                     (name, value),
-                    (
-                        cargo_target_var(triple, "LINKER"),
-                        root.join("scripts/fmu-link.sh").display().to_string(),
-                    ),
-                    ("HELI_FMU_LINKER".into(), "x86_64-w64-mingw32-gcc".into()),
+                    (cargo_target_var(triple, "LINKER"), export_linker()?),
+                    (fmu_link::LINKER_VAR.into(), "x86_64-w64-mingw32-gcc".into()),
                 ],
             ))
         }

@@ -1,23 +1,15 @@
-//! Build script of every FMU crate (`build = "../fmi-core/fmu_link.rs"`):
-//! the FMU binary exports the FMI functions and `heli_` helpers only.
-//!
-//! rustc exports every `#[no_mangle]` function of every crate linked into
-//! a cdylib, so fmi-sys's `callback_log` (the Rust end of its C logger shim,
-//! which an FMU never calls) lands in the export table too, an unprefixed
-//! global name that can collide with a host's or another FMU's symbol. On
-//! Linux a second version script makes it local; LLVM's lld, which rustc
-//! already uses for x86-64 Linux, merges it with rustc's own (GNU ld refuses
-//! two), so the cross build for AArch64 links with lld as well. Windows and
-//! macOS cannot subtract from rustc's list on the command line: there
-//! build-fmu links through scripts/fmu-link.sh, which drops the name from it.
+//! Linux: a second version script makes [`FOREIGN_EXPORT`] local. LLVM's
+//! lld, which rustc already uses for x86-64 Linux, merges it with rustc's
+//! own (GNU ld refuses two), so the cross build for AArch64 links with lld
+//! as well.
 
 use std::path::PathBuf;
 
-/// The one name of fmi-sys that rustc exports besides ours.
-const FOREIGN_EXPORT: &str = "callback_log";
+use crate::FOREIGN_EXPORT;
 
-fn main() {
-    println!("cargo:rerun-if-changed=../fmi-core/fmu_link.rs");
+/// The build script of every FMU crate (`fn main() { fmu_link::build_script() }`).
+pub fn build_script() {
+    println!("cargo:rerun-if-changed=build.rs");
     if std::env::var("CARGO_CFG_TARGET_OS").as_deref() != Ok("linux") {
         return;
     }

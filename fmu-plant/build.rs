@@ -1,0 +1,3 @@
+fn main() {
+    fmu_link::build_script();
+}
