@@ -17,13 +17,13 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
 use crate::guard::{c_str, call, null_arg, out, panic_message, slice, slice_mut, Handle};
+use crate::hash;
 use crate::instance::Instance;
 use crate::intermediate::{self, IntermediateLink, IntermediateUpdate};
 use crate::logging::{Category, LogSink, Logger};
 use crate::machine::{mask, Allowed, FmuType};
 use crate::model::Model;
 use crate::status::{Status, ERROR, OK};
-use crate::table;
 use crate::variable::ValueReference;
 
 /// The names a version gives the pointer arguments of its get and set
@@ -137,7 +137,7 @@ pub unsafe fn instantiate<M: Model>(
     });
     match checked {
         Ok(Some((name, ty, link, model))) => {
-            let guid_hash = table::fnv1a64(table::FNV_OFFSET, token.as_bytes());
+            let guid_hash = hash::fnv1a64(hash::FNV_OFFSET, token.as_bytes());
             let log = Logger::new(sink, &name, logging_on);
             let mut instance = Instance::new(log, ty, guid_hash, model);
             if let Some(link) = link {

@@ -7,14 +7,15 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(clippy::undocumented_unsafe_blocks)]
 
+pub mod const_str;
 #[allow(unsafe_code, clippy::missing_safety_doc)]
 pub mod entry;
 #[allow(unsafe_code, clippy::missing_safety_doc)]
 pub mod guard;
+pub mod hash;
 pub mod instance;
 #[allow(unsafe_code, clippy::missing_safety_doc)]
 pub mod intermediate;
-pub mod interpolation;
 pub mod logging;
 pub mod machine;
 pub mod model;

@@ -1,6 +1,8 @@
 //! Queries over a model's variable table: look-up by value reference, start
 //! values, resolved dependencies, table validation, and the interface hash.
 
+use crate::const_str;
+use crate::hash::Hash128;
 use crate::machine::settable_states;
 use crate::model::Model;
 use crate::units;
@@ -269,7 +271,7 @@ pub const fn state_value_references<const N: usize>(vars: &[Variable]) -> [Value
     while i < vars.len() {
         if let Some(of) = vars[i].derivative_of {
             let mut j = 0;
-            while !str_eq(vars[j].name, of) {
+            while !const_str::str_eq(vars[j].name, of) {
                 j += 1; // out of bounds (a compile error) if the state has no row
             }
             out[k] = vars[j].value_reference;
@@ -295,22 +297,6 @@ pub const fn derivative_value_references<const N: usize>(vars: &[Variable]) -> [
     }
     assert!(k == N, "N must be the number of derivative rows");
     out
-}
-
-/// Whether `a` and `b` are the same text (`==` in a `const fn`).
-pub const fn str_eq(a: &str, b: &str) -> bool {
-    let (a, b) = (a.as_bytes(), b.as_bytes());
-    if a.len() != b.len() {
-        return false;
-    }
-    let mut i = 0;
-    while i < a.len() {
-        if a[i] != b[i] {
-            return false;
-        }
-        i += 1;
-    }
-    true
 }
 
 /// Everything wrong with `M`'s table; empty if it describes a valid FMI
@@ -470,48 +456,6 @@ pub fn problems<M: Model>() -> Vec<String> {
     out
 }
 
-/// FNV-1a, 64 bit, from `seed` (the standard offset basis for plain FNV-1a).
-pub const fn fnv1a64(seed: u64, bytes: &[u8]) -> u64 {
-    let mut h = seed;
-    let mut i = 0;
-    while i < bytes.len() {
-        h ^= bytes[i] as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-        i += 1;
-    }
-    h
-}
-
-/// The standard FNV-1a-64 offset basis.
-pub const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
-
-/// A stable 128-bit hash fed field by field (each field length-prefixed so
-/// that field boundaries cannot shift).
-struct Hash128(u64, u64);
-
-impl Hash128 {
-    fn new() -> Self {
-        Hash128(FNV_OFFSET, FNV_OFFSET ^ 0x9e37_79b9_7f4a_7c15)
-    }
-    fn bytes(&mut self, b: &[u8]) {
-        let len = (b.len() as u64).to_le_bytes();
-        self.0 = fnv1a64(fnv1a64(self.0, &len), b);
-        self.1 = fnv1a64(fnv1a64(self.1, &len), b);
-    }
-    fn str(&mut self, s: &str) {
-        self.bytes(s.as_bytes());
-    }
-    fn u64(&mut self, x: u64) {
-        self.bytes(&x.to_le_bytes());
-    }
-    fn opt_f64(&mut self, x: Option<f64>) {
-        match x {
-            None => self.bytes(b"-"),
-            Some(x) => self.bytes(&x.to_bits().to_le_bytes()),
-        }
-    }
-}
-
 /// Version of the layer's interface conventions, part of the GUID.
 const INTERFACE_VERSION: &str = "HeliFMU fmi2-layer interface 1";
 
@@ -564,14 +508,6 @@ pub fn guid<M: Model>() -> String {
 mod tests {
     use super::*;
     use crate::toy::{self, BadInitialDependency, BadUnit, Toy, VARIABLES};
-
-    #[test]
-    fn fnv1a64_is_the_reference_hash() {
-        // The FNV-1a 64-bit test vectors of the reference implementation.
-        assert_eq!(fnv1a64(FNV_OFFSET, b""), 0xcbf2_9ce4_8422_2325);
-        assert_eq!(fnv1a64(FNV_OFFSET, b"a"), 0xaf63_dc4c_8601_ec8c);
-        assert_eq!(fnv1a64(FNV_OFFSET, b"foobar"), 0x8594_4171_f739_67e8);
-    }
 
     #[test]
     fn the_toy_table_is_valid_and_found_by_reference() {

@@ -296,76 +296,6 @@ pub const fn total_rows(parts: &[&[Variable]]) -> usize {
     n
 }
 
-/// A message built at compile time, for a `const` check's panic:
-/// `panic!("{}", Message::new().push("a ").number(7).as_str())`. Cut at
-/// [`Message::CAPACITY`] bytes.
-#[derive(Clone, Copy)]
-pub struct Message {
-    bytes: [u8; Message::CAPACITY],
-    len: usize,
-}
-
-impl Message {
-    pub const CAPACITY: usize = 200;
-
-    pub const fn new() -> Message {
-        Message {
-            bytes: [b' '; Message::CAPACITY],
-            len: 0,
-        }
-    }
-
-    /// The message followed by `text`.
-    pub const fn push(mut self, text: &str) -> Message {
-        let text = text.as_bytes();
-        let mut k = 0;
-        // Whole characters only, so that the cut stays UTF-8.
-        while k < text.len() && self.len < Message::CAPACITY {
-            self.bytes[self.len] = text[k];
-            self.len += 1;
-            k += 1;
-        }
-        while self.len > 0 && k < text.len() && text[k] & 0xC0 == 0x80 {
-            self.len -= 1;
-            k -= 1;
-        }
-        self
-    }
-
-    /// The message followed by `n` in decimal.
-    pub const fn number(mut self, mut n: u32) -> Message {
-        let mut digits = [0u8; 10];
-        let mut d = digits.len();
-        loop {
-            d -= 1;
-            digits[d] = b'0' + (n % 10) as u8;
-            n /= 10;
-            if n == 0 {
-                break;
-            }
-        }
-        while d < digits.len() && self.len < Message::CAPACITY {
-            self.bytes[self.len] = digits[d];
-            self.len += 1;
-            d += 1;
-        }
-        self
-    }
-
-    pub const fn as_str(&self) -> &str {
-        match core::str::from_utf8(self.bytes.split_at(self.len).0) {
-            Ok(text) => text,
-            Err(_) => "(a message cut inside a character)",
-        }
-    }
-}
-
-impl Default for Message {
-    fn default() -> Self {
-        Message::new()
-    }
-}
-
 /// The first two rows `(i, j)`, `i < j`, of `rows` with one value reference.
 pub const fn value_reference_collision(rows: &[Variable]) -> Option<(usize, usize)> {
     let mut j = 1;
@@ -386,7 +316,7 @@ pub const fn value_reference_collision(rows: &[Variable]) -> Option<(usize, usiz
 /// value reference, naming both.
 pub const fn check_value_references(rows: &[Variable]) {
     if let Some((i, j)) = value_reference_collision(rows) {
-        let message = Message::new()
+        let message = crate::const_str::Message::new()
             .push("value reference ")
             .number(rows[i].value_reference)
             .push(" is given to both ")
@@ -741,17 +671,5 @@ mod tests {
         let e = std::panic::catch_unwind(|| check_value_references(&rows)).unwrap_err();
         let message = e.downcast_ref::<String>().unwrap();
         assert_eq!(message, "value reference 2 is given to both b and d");
-    }
-
-    #[test]
-    fn a_message_is_cut_at_its_capacity_between_characters() {
-        let long = "ω".repeat(Message::CAPACITY);
-        let m = Message::new().push("x").push(&long);
-        assert_eq!(m.as_str().len(), Message::CAPACITY - 1);
-        assert!(m.as_str().ends_with('ω'));
-        assert_eq!(
-            Message::new().number(0).number(4_294_967_295).as_str(),
-            "04294967295"
-        );
     }
 }

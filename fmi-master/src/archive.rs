@@ -6,7 +6,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use fmi_core::table::{fnv1a64, FNV_OFFSET};
+use fmi_core::hash::{fnv1a64, FNV_OFFSET};
 
 use crate::model_description::attr;
 use crate::raw::{RawFmu, CS};

@@ -4,8 +4,7 @@
 //! their terminals from here and check their rows against it at compile
 //! time ([`check`]); `build-fmu` connects the SSP's elements from it.
 
-use fmi_core::table::str_eq as same;
-use fmi_core::variable::Message;
+use fmi_core::const_str::{str_eq as same, Message};
 use fmi_core::{Causality, Terminal, Variable};
 
 /// An end of a bus: one of the two FMUs, or whatever drives the

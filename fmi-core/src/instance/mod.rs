@@ -3,6 +3,9 @@
 //! ABIs live in the `fmi2` and `fmi3` crates).
 
 mod co_simulation;
+mod derivatives;
+#[allow(unsafe_code, clippy::missing_safety_doc)]
+mod fmu_state;
 mod model_exchange;
 mod values;
 

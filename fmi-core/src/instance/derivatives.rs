@@ -3,7 +3,7 @@
 //! fmi3GetOutputDerivatives) and the input derivatives it takes (FMI 2.0
 //! fmi2SetRealInputDerivatives), checked once here for both versions.
 
-use crate::instance::Instance;
+use super::Instance;
 use crate::model::Model;
 use crate::status::{Status, OK};
 use crate::table;
