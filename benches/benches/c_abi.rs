@@ -195,7 +195,7 @@ fn controller_step(c: &mut Criterion, names: &Names, ctl_fmu: &Fmu, plant_fmu: &
 /// per known (target: ≤ 50 µs).
 fn full_jacobian(c: &mut Criterion, label: &str, path: &std::path::Path) {
     use fmi_master::raw::{RawFmu, ME, OK};
-    let fmu = RawFmu::load(path).expect("the library loads");
+    let fmu = RawFmu::load(path, Version::Fmi2).expect("the library loads");
     let inst = fmu.instantiate("jacobian", ME);
     assert_eq!(inst.setup_experiment(None, 0.0, None), OK);
     assert_eq!(inst.enter_initialization_mode(), OK);
@@ -247,7 +247,7 @@ fn full_jacobian(c: &mut Criterion, label: &str, path: &std::path::Path) {
 /// set by the master in the intermediate-update callback at each of the 20
 /// stage times inside the step (p, v, ω extrapolated linearly, R held).
 fn controller_intermediate_step(c: &mut Criterion) {
-    let fmu = RawFmu::load_version(&controller_path(), Version::Fmi3).expect("load");
+    let fmu = RawFmu::load(&controller_path(), Version::Fmi3).expect("load");
     let vrs: Vec<u32> = (100..118).collect();
     let rec = Arc::new(Recorder::default());
     let hover = |inst: &RawInstance<'_>| {
@@ -314,8 +314,8 @@ fn controller_intermediate_step(c: &mut Criterion) {
 
 fn benches(c: &mut Criterion) {
     for (version, names) in Version::ALL.into_iter().zip(&NAMES) {
-        let ctl = Fmu::load_version(&controller_path(), version);
-        let plant = Fmu::load_version(&plant_path(), version);
+        let ctl = Fmu::load(&controller_path(), version);
+        let plant = Fmu::load(&plant_path(), version);
         per_fmu(c, names, "controller", &ctl);
         per_fmu(c, names, "plant", &plant);
         controller_step(c, names, &ctl, &plant);

@@ -72,8 +72,8 @@ fn main() {
     let (stop, runs) = if quick() { (5.0, 1) } else { (60.0, 5) };
     let fmus = Version::ALL.map(|v| {
         (
-            Fmu::load_version(&controller_path(), v),
-            Fmu::load_version(&plant_path(), v),
+            Fmu::load(&controller_path(), v),
+            Fmu::load(&plant_path(), v),
         )
     });
     let mut walls = [Vec::new(), Vec::new()];

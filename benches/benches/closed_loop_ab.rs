@@ -14,7 +14,7 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use benches::{controller_path, lib_dir, plant_path, quick, ClosedLoop, Fmu, STEP};
+use benches::{controller_path, lib_dir, plant_path, quick, ClosedLoop, Fmu, Version, STEP};
 
 const SLICE: u64 = 250;
 
@@ -36,7 +36,7 @@ fn main() {
         let path = dir.join(format!("{name}.xml"));
         let xml =
             std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-        Fmu::load_with_model_description(&lib, &xml)
+        Fmu::load_with_model_description(&lib, Version::Fmi2, &xml)
     };
     let base = (
         load(

@@ -38,6 +38,7 @@ use fmi_master::fns2::FMI2_FUNCTIONS;
 use fmi_master::fns3::FMI3_FUNCTIONS;
 use fmi_master::library::Library;
 use fmi_master::model_description;
+use fmi_master::raw::Version;
 use object::Architecture;
 
 use crate::archive::{read_zip, write_zip};
@@ -166,6 +167,16 @@ struct Described {
     terminals: String,
 }
 
+impl Described {
+    /// The model description of `version`.
+    fn xml(&self, version: Version) -> &String {
+        match version {
+            Version::Fmi2 => &self.fmi2,
+            Version::Fmi3 => &self.fmi3,
+        }
+    }
+}
+
 fn read_library(so: &Path) -> Result<Described, String> {
     let bytes = fs::read(so).map_err(|e| format!("{}: {e}", so.display()))?;
     binary::check_exports(
@@ -195,7 +206,7 @@ fn read_library(so: &Path) -> Result<Described, String> {
 
 /// The documentation page of `fmu` for FMI `version`, its variables from
 /// the FMI 2.0 `xml` (the same in both versions).
-fn documentation(fmu: &FmuCrate, version: u8, platforms: &str, xml: &str) -> String {
+fn documentation(fmu: &FmuCrate, version: Version, platforms: &str, xml: &str) -> String {
     let mut rows = String::new();
     for v in model_description::variables(xml) {
         rows.push_str(&format!(
@@ -212,7 +223,7 @@ fn documentation(fmu: &FmuCrate, version: u8, platforms: &str, xml: &str) -> Str
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{name}</title>\n\
 <style>body{{font-family:sans-serif;max-width:60em;margin:2em auto}}td,th{{padding:2px 8px;border-bottom:1px solid #ddd;text-align:left}}</style>\n\
 </head><body>\n<h1>{name}.fmu</h1>\n<p>{summary}</p>\n\
-<p>FMI {version}.0, Co-Simulation and Model Exchange, modelIdentifier <code>{id}</code>, binaries \
+<p>FMI {version}, Co-Simulation and Model Exchange, modelIdentifier <code>{id}</code>, binaries \
 for {platforms}. Built by HeliFMU (Rust). Frames: earth z up; body x forward, z up along the shaft; R maps body to earth, exchanged as \
 R_11 &hellip; R_33 (row i, column j).</p>\n\
 <p>Reference: Y. Zou, &ldquo;Adaptive trajectory tracking control approach for a model-scaled \
@@ -223,6 +234,7 @@ Autonomous aerobatic maneuvering of miniature helicopters, PhD thesis, MIT 2003.
         name = fmu.name,
         id = fmu.model_identifier,
         summary = fmu.summary,
+        version = version.number(),
     )
 }
 
@@ -234,20 +246,19 @@ type Binaries<'a> = Vec<(String, &'a [u8], Option<&'a Platform>)>;
 /// builds `built`: FMI 3.0 has a folder per platform, FMI 2.0 linux64,
 /// win64 and one universal darwin64 made of both macOS builds.
 fn archive_binaries<'a>(
-    version: u8,
+    version: Version,
     id: &str,
     built: &'a [(&'a Platform, Vec<u8>)],
     universal: Option<&'a [u8]>,
 ) -> Binaries<'a> {
     let mut out: Binaries<'a> = Vec::new();
     for (p, bytes) in built {
-        let folder = if version == 2 { p.fmi2 } else { Some(p.fmi3) };
-        if let Some(folder) = folder {
+        if let Some(folder) = p.folder(version) {
             let name = format!("binaries/{folder}/{id}.{}", p.extension);
             out.push((name, bytes, Some(*p)));
         }
     }
-    if let (2, Some(bytes)) = (version, universal) {
+    if let (Version::Fmi2, Some(bytes)) = (version, universal) {
         out.push((format!("binaries/{DARWIN64}/{id}.dylib"), bytes, None));
     }
     out
@@ -293,16 +304,12 @@ fn check_binary(
 fn check_fmu(
     path: &Path,
     fmu: &FmuCrate,
-    version: u8,
+    version: Version,
     described: &Described,
     binaries: &Binaries<'_>,
 ) -> Result<Vec<String>, String> {
     let id = fmu.model_identifier;
-    let xml = if version == 2 {
-        &described.fmi2
-    } else {
-        &described.fmi3
-    };
+    let xml = described.xml(version);
     let entries = read_zip(path)?;
     let entry = |name: &str| {
         entries
@@ -339,17 +346,19 @@ fn check_fmu(
         // In this user's own folder: the copy is loaded, and a folder of this
         // predictable name in the shared temp directory could be another user's.
         let dir = fmi_master::archive::private_temp_dir()?.join(format!(
-            "build-fmu-check-{id}-{version}-{}",
+            "build-fmu-check-{id}-{}-{}",
+            version.prefix(),
             std::process::id()
         ));
         fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
         let copy = dir.join(format!("{id}.{}", LINUX.extension));
         fs::write(&copy, bytes).map_err(|e| e.to_string())?;
         let result = read_library(&copy).and_then(|from_binary| {
-            let same = if version == 2 {
-                from_binary.fmi2 == *xml
-            } else {
-                from_binary.fmi3 == *xml && from_binary.terminals == described.terminals
+            let same = match version {
+                Version::Fmi2 => from_binary.fmi2 == *xml,
+                Version::Fmi3 => {
+                    from_binary.fmi3 == *xml && from_binary.terminals == described.terminals
+                }
             };
             same.then_some(())
                 .ok_or_else(|| format!("{what} describes itself differently"))
@@ -364,11 +373,10 @@ fn check_fmu(
 /// FMI 3.0's terminalsAndIcons.xml): FMI 3.0's own place, and for FMI 2.0,
 /// which has no terminals, the same file under `resources/` (FMI 2.0 §2.4:
 /// any files the FMU needs), where the runner reads the connection map.
-fn terminals_entry(version: u8) -> &'static str {
-    if version == 3 {
-        "terminalsAndIcons/terminalsAndIcons.xml"
-    } else {
-        "resources/terminalsAndIcons.xml"
+fn terminals_entry(version: Version) -> &'static str {
+    match version {
+        Version::Fmi3 => "terminalsAndIcons/terminalsAndIcons.xml",
+        Version::Fmi2 => "resources/terminalsAndIcons.xml",
     }
 }
 
@@ -435,12 +443,12 @@ fn package(
         _ => None,
     };
     let mut fmi2_path = PathBuf::new();
-    for version in [2u8, 3] {
-        let (dir, xml) = if version == 2 {
-            (opts.out.clone(), &described.fmi2)
-        } else {
-            (opts.out.join("fmi3"), &described.fmi3)
+    for version in Version::ALL {
+        let dir = match version {
+            Version::Fmi2 => opts.out.clone(),
+            Version::Fmi3 => opts.out.join("fmi3"),
         };
+        let xml = described.xml(version);
         fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
         let binaries = archive_binaries(version, id, &built, universal.as_deref());
         let folders = binaries
@@ -472,11 +480,11 @@ fn package(
         );
         // Each thin binary once (in the FMI 3.0 archive), darwin64 in FMI 2.0's.
         for line in lines {
-            if (version == 3) != line.starts_with(&format!("binaries/{DARWIN64}/")) {
+            if (version == Version::Fmi3) != line.starts_with(&format!("binaries/{DARWIN64}/")) {
                 println!("         {line}");
             }
         }
-        if version == 2 {
+        if version == Version::Fmi2 {
             fmi2_path = path;
         }
     }

@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use fmi_master::raw::Version;
 use object::{Architecture, BinaryFormat};
 
 use crate::binary;
@@ -90,6 +91,15 @@ pub const PLATFORMS: [&Platform; 5] = [
 pub const DARWIN64: &str = "darwin64";
 
 impl Platform {
+    /// Its binary's folder in an archive of `version`, if that version has
+    /// one for it.
+    pub fn folder(&self, version: Version) -> Option<&'static str> {
+        match version {
+            Version::Fmi2 => self.fmi2,
+            Version::Fmi3 => Some(self.fmi3),
+        }
+    }
+
     /// Where cargo writes the library of `id`.
     pub fn built(&self, root: &Path, id: &str) -> PathBuf {
         let mut dir = target_dir(root);

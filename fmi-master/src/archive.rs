@@ -9,8 +9,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use fmi_core::hash::{fnv1a64, FNV_OFFSET};
 
 use crate::model_description::attr;
-use crate::raw::{RawFmu, CS};
-use crate::sys;
+use crate::raw::{InterfaceType, RawFmu, Version, CS};
 
 /// The FMI 2.0 platform folder (`binaries/<folder>/`) and shared-library
 /// extension of the platform this crate is built for, `None` on a platform
@@ -64,7 +63,7 @@ pub struct Unpacked {
 impl Unpacked {
     /// The model identifier of the Co-Simulation (`CS`) or Model Exchange
     /// interface in the model description.
-    pub fn model_identifier(&self, ty: sys::fmi2Type) -> Result<&str, String> {
+    pub fn model_identifier(&self, ty: InterfaceType) -> Result<&str, String> {
         let element = if ty == CS {
             "<CoSimulation"
         } else {
@@ -87,7 +86,7 @@ impl Unpacked {
     /// `binaries/<platform>/<modelIdentifier>.<extension>` of this platform
     /// for the interface `ty`: the FMI 2.0 folder, or in an FMI 3.0 archive
     /// the platform tuple.
-    pub fn binary(&self, ty: sys::fmi2Type) -> Result<PathBuf, String> {
+    pub fn binary(&self, ty: InterfaceType) -> Result<PathBuf, String> {
         let folder = if self.is_fmi3() {
             PLATFORM_TUPLE.ok_or("FMI 3.0 names no platform tuple for this platform")?
         } else {
@@ -110,10 +109,16 @@ impl Unpacked {
         }
     }
 
-    /// The binary for the interface `ty`, loaded with the archive's model
-    /// description (a master calls nothing but the fmi2 functions).
-    pub fn load(&self, ty: sys::fmi2Type) -> Result<RawFmu, String> {
-        RawFmu::load_with_model_description(&self.binary(ty)?, &self.model_description)
+    /// The binary for the interface `ty`, loaded through the archive's FMI
+    /// version with its model description (a master calls nothing but that
+    /// version's functions).
+    pub fn load(&self, ty: InterfaceType) -> Result<RawFmu, String> {
+        let version = if self.is_fmi3() {
+            Version::Fmi3
+        } else {
+            Version::Fmi2
+        };
+        RawFmu::load_with_model_description(&self.binary(ty)?, version, &self.model_description)
     }
 }
 

@@ -5,7 +5,7 @@
 //! The safe calls over it (and over `fns2`) are in `raw`.
 
 use crate::library::{Function, Library, ModelDescriptionFn};
-use fmi_sys::fmi3 as sys3;
+use crate::sys3;
 
 macro_rules! define_fns3 {
     ($($field:ident $symbol:ident $ty:ident $args:tt -> $ret:ty,)*) => {

@@ -1,8 +1,8 @@
 //! Loading and driving FMU binaries through their C ABI, as a master does,
 //! one concept a module, each importing only those listed before it:
 //! the library loader and its symbol types ([`library`], on `libloading`),
-//! each version's function table ([`fns2`], [`fns3`]), the instances'
-//! recording logger ([`recorder`]), the one reader of our
+//! the codes both versions share ([`codes`]), each version's function table
+//! ([`fns2`], [`fns3`]), the instances' recording logger ([`recorder`]), the one reader of our
 //! modelDescription.xml ([`model_description`]), an FMU binary and its
 //! instances over either table as safe calls that can also pass what a
 //! careless master passes ([`raw`]; its Model Exchange calls in
@@ -16,6 +16,7 @@
 
 pub mod alloc;
 pub mod archive;
+pub mod codes;
 pub mod fns2;
 pub mod fns3;
 pub mod fuzz;
@@ -29,9 +30,9 @@ pub mod recorder;
 pub mod testkit;
 
 /// The FMI 2.0 C types.
-pub use fmi_sys::fmi2 as sys;
+pub use fmi_sys::fmi2 as sys2;
 /// The FMI 3.0 C types.
 pub use fmi_sys::fmi3 as sys3;
-/// The crates whose function lists `linked_fns!` and `linked_fns3!` expand.
+/// The crates whose function lists `linked_fns2!` and `linked_fns3!` expand.
 #[doc(hidden)]
 pub use {fmi2, fmi3};

@@ -1,4 +1,4 @@
-//! A minimal Co-Simulation master (FMI 2.0, or 3.0 by [`Fmu::load_version`])
+//! A minimal Co-Simulation master (FMI 2.0 or 3.0, as [`Fmu::load`] is told)
 //! over the exported C ABI of a built FMU shared library (loaded as a master
 //! loads it), used by the benchmarks to time the FMUs exactly as a master
 //! calls them: [`crate::raw`]'s calls with every status checked (a failure
@@ -17,25 +17,19 @@ pub struct Fmu {
 }
 
 impl Fmu {
-    pub fn load(path: &Path) -> Fmu {
-        let raw = RawFmu::load(path).unwrap_or_else(|e| {
-            panic!("{e} (build it first: cargo build --release -p fmu-controller -p fmu-plant)")
-        });
-        Fmu { raw }
-    }
-
     /// Load through the ABI of `version` (every FMU here exports both).
-    pub fn load_version(path: &Path, version: Version) -> Fmu {
-        let raw = RawFmu::load_version(path, version).unwrap_or_else(|e| {
+    pub fn load(path: &Path, version: Version) -> Fmu {
+        let raw = RawFmu::load(path, version).unwrap_or_else(|e| {
             panic!("{e} (build it first: cargo build --release -p fmu-controller -p fmu-plant)")
         });
         Fmu { raw }
     }
 
-    /// Load with the modelDescription.xml `xml`, calling nothing but the
-    /// fmi2 functions (e.g. an older build of the same interface).
-    pub fn load_with_model_description(path: &Path, xml: &str) -> Fmu {
-        let raw = RawFmu::load_with_model_description(path, xml)
+    /// Load through the ABI of `version` with that version's
+    /// modelDescription.xml `xml`, calling nothing but its functions (e.g.
+    /// an older build of the same interface).
+    pub fn load_with_model_description(path: &Path, version: Version, xml: &str) -> Fmu {
+        let raw = RawFmu::load_with_model_description(path, version, xml)
             .unwrap_or_else(|e| panic!("{e} (build it first)"));
         Fmu { raw }
     }

@@ -5,7 +5,7 @@
 use std::ptr;
 
 use crate::raw::{dispatch, mut_ptr_of, out_ptr, ptr_of, Abi, RawInstance, Status};
-use crate::sys;
+use crate::sys2;
 
 // SAFETY (every `unsafe` call in this impl): `self.c` is the live component
 // returned by the instantiate function of `self.fmu`, whose function
@@ -24,7 +24,7 @@ impl RawInstance<'_> {
     }
     /// fmi2NewDiscreteStates / fmi3UpdateDiscreteStates (its six results in
     /// the fields of the FMI 2.0 event info; `None`: null pointers).
-    pub fn new_discrete_states(&self, info: Option<&mut sys::fmi2EventInfo>) -> Status {
+    pub fn new_discrete_states(&self, info: Option<&mut sys2::fmi2EventInfo>) -> Status {
         match self.fmu.abi() {
             // SAFETY: see the impl comment.
             Abi::Fmi2(f) => unsafe { (f.new_discrete_states)(self.c, out_ptr(info)) },

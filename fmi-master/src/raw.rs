@@ -5,7 +5,7 @@
 //! a call of an FMI 2.0-shaped name runs the FMI 3.0 counterpart on an FMU
 //! driven through FMI 3.0. The binary is either loaded ([`RawFmu::load`], as a
 //! master does, through `libloading`) or linked in as an rlib
-//! ([`crate::linked_fns!`], [`crate::linked_fns3!`]); either way only its
+//! ([`crate::linked_fns2!`], [`crate::linked_fns3!`]); either way only its
 //! exported C symbols are called, through the function types of the FMI 2.0
 //! and 3.0 headers (`fmi-sys`).
 //!
@@ -23,16 +23,18 @@ use std::path::Path;
 use std::ptr;
 use std::sync::Arc;
 
-use crate::fns2::Fns;
-/// The status and type codes every call here takes or returns.
-pub use crate::fns2::{Status, CS, DISCARD, ERROR, ME, OK, WARNING};
+/// The codes every call here takes or returns.
+pub use crate::codes::{
+    Component, InterfaceType, StateHandle, Status, CS, DISCARD, ERROR, ME, OK, WARNING,
+};
+use crate::fns2::Fns2;
 use crate::fns3::Fns3;
 use crate::library::{lossy, Library};
 use crate::model_description::{self, Instantiation, Variable};
 use crate::recorder::{callbacks, record3, Callbacks, Recorder};
-use crate::{sys, sys3};
+use crate::{sys2, sys3};
 
-type C = sys::fmi2Component;
+type C = Component;
 
 /// The FMI version of an ABI.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -51,6 +53,14 @@ impl Version {
             Version::Fmi3 => "fmi3",
         }
     }
+
+    /// The version as the standard writes it (`fmiVersion`).
+    pub fn number(self) -> &'static str {
+        match self {
+            Version::Fmi2 => "2.0",
+            Version::Fmi3 => "3.0",
+        }
+    }
 }
 
 /// The functions of one ABI of a binary (every FMU here exports both).
@@ -59,7 +69,7 @@ impl Version {
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Copy)]
 pub enum Abi {
-    Fmi2(Fns),
+    Fmi2(Fns2),
     Fmi3(Fns3),
 }
 
@@ -88,40 +98,42 @@ unsafe impl Send for RawFmu {}
 unsafe impl Sync for RawFmu {}
 
 impl RawFmu {
-    /// Load the FMU shared library at `path` through its FMI 2.0 ABI; the
-    /// model description comes from the binary
-    /// (`heli_fmi2_model_description`).
-    pub fn load(path: &Path) -> Result<RawFmu, String> {
-        Self::load_version(path, Version::Fmi2)
+    /// The functions of `version` in the loaded `library`.
+    fn abi_of(library: &Library, version: Version) -> Result<Abi, String> {
+        Ok(match version {
+            Version::Fmi2 => Abi::Fmi2(Fns2::from_library(library)?),
+            Version::Fmi3 => Abi::Fmi3(Fns3::from_library(library)?),
+        })
     }
 
     /// Load the FMU shared library at `path` through the ABI of `version`;
-    /// the model description comes from the binary.
-    pub fn load_version(path: &Path, version: Version) -> Result<RawFmu, String> {
+    /// the model description comes from the binary
+    /// (`heli_fmi2_model_description`, `heli_fmi3_model_description`).
+    pub fn load(path: &Path, version: Version) -> Result<RawFmu, String> {
         let library = Library::open(path)?;
-        let abi = match version {
-            Version::Fmi2 => Abi::Fmi2(Fns::from_library(&library)?),
-            Version::Fmi3 => Abi::Fmi3(Fns3::from_library(&library)?),
-        };
-        Self::new(abi, Some(library), None)
+        Self::new(Self::abi_of(&library, version)?, Some(library), None)
     }
 
-    /// Load the FMU shared library at `path` with the FMI 2.0
-    /// modelDescription.xml text `xml` (e.g. the checked-in one), without
-    /// calling the binary's `heli_fmi2_model_description`, exactly as a
-    /// master that never calls anything but the fmi2 functions. (That symbol
-    /// caches the XML in a process-wide static of the library, which
-    /// unloading cannot free: a one-off allocation per load that valgrind
-    /// reports as lost.)
-    pub fn load_with_model_description(path: &Path, xml: &str) -> Result<RawFmu, String> {
+    /// Load the FMU shared library at `path` through the ABI of `version`
+    /// with that version's modelDescription.xml text `xml` (e.g. the
+    /// checked-in one), without calling the binary's model description
+    /// symbol, exactly as a master that calls nothing but the FMI functions.
+    /// (That symbol caches the XML in a process-wide static of the library,
+    /// which unloading cannot free: a one-off allocation per load that
+    /// valgrind reports as lost.)
+    pub fn load_with_model_description(
+        path: &Path,
+        version: Version,
+        xml: &str,
+    ) -> Result<RawFmu, String> {
         let library = Library::open(path)?;
-        let abi = Abi::Fmi2(Fns::from_library(&library)?);
+        let abi = Self::abi_of(&library, version)?;
         Self::new(abi, Some(library), Some(xml.to_owned()))
     }
 
     /// The FMU crate linked into this binary, FMI 2.0 (see
-    /// [`crate::linked_fns!`]).
-    pub fn linked(f: Fns) -> RawFmu {
+    /// [`crate::linked_fns2!`]).
+    pub fn linked2(f: Fns2) -> RawFmu {
         Self::new(Abi::Fmi2(f), None, None).expect("the linked FMU has a model description")
     }
 
@@ -192,7 +204,7 @@ impl RawFmu {
     }
 
     /// The FMI 2.0 functions; panics for an FMU driven through FMI 3.0.
-    pub fn fns(&self) -> &Fns {
+    pub fn fns2(&self) -> &Fns2 {
         match &self.abi {
             Abi::Fmi2(f) => f,
             Abi::Fmi3(_) => panic!("an FMI 3.0 FMU has no fmi2 function table"),
@@ -247,7 +259,7 @@ impl RawFmu {
     pub fn instantiate_with(
         &self,
         name: Option<&CStr>,
-        ty: sys::fmi2Type,
+        ty: InterfaceType,
         guid: Option<&CStr>,
         cb: Callbacks,
         logging_on: bool,
@@ -261,7 +273,7 @@ impl RawFmu {
                 let functions = callbacks(rec);
                 let mut no_logger = functions;
                 no_logger.logger = None;
-                let fp: *const sys::fmi2CallbackFunctions = match cb {
+                let fp: *const sys2::fmi2CallbackFunctions = match cb {
                     Callbacks::Recording => &functions,
                     Callbacks::NullLogger => &no_logger,
                     Callbacks::NullStruct => ptr::null(),
@@ -311,7 +323,7 @@ impl RawFmu {
     }
 
     /// Instantiate with a recording logger, logging off; panics on null.
-    pub fn instantiate(&self, name: &str, ty: sys::fmi2Type) -> RawInstance<'_> {
+    pub fn instantiate(&self, name: &str, ty: InterfaceType) -> RawInstance<'_> {
         let rec = Arc::new(Recorder::default());
         let n = CString::new(name).expect("name without NUL");
         self.instantiate_with(
@@ -325,12 +337,12 @@ impl RawFmu {
         .unwrap_or_else(|| panic!("instantiation failed: {:?}", rec.all()))
     }
 }
-/// An `fmi2FMUstate` handle (null until fmi2GetFMUstate or
-/// fmi2DeSerializeFMUstate fills it). Free it with
+/// An FMU-state handle of either version (null until fmi2GetFMUstate /
+/// fmi3GetFMUState or a deserialization fills it). Free it with
 /// [`RawInstance::free_fmu_state`] on an instance of the same FMU, else it
 /// leaks.
 #[derive(Debug)]
-pub struct RawState(sys::fmi2FMUstate);
+pub struct RawState(StateHandle);
 
 impl RawState {
     pub fn null() -> RawState {
@@ -355,7 +367,7 @@ pub struct RawInstance<'a> {
     pub(crate) fmu: &'a RawFmu,
     pub(crate) c: C,
     pub log: Arc<Recorder>,
-    pub fmu_type: sys::fmi2Type,
+    pub fmu_type: InterfaceType,
     /// FMI 3.0 passes the experiment to fmi3EnterInitializationMode:
     /// [`RawInstance::setup_experiment`] keeps it here until then.
     experiment: Cell<(Option<f64>, f64, Option<f64>)>,
@@ -363,7 +375,7 @@ pub struct RawInstance<'a> {
 
 impl<'a> RawInstance<'a> {
     /// The instance `c` of `fmu` just instantiated, logging into `log`.
-    pub(crate) fn new(fmu: &'a RawFmu, c: C, log: Arc<Recorder>, fmu_type: sys::fmi2Type) -> Self {
+    pub(crate) fn new(fmu: &'a RawFmu, c: C, log: Arc<Recorder>, fmu_type: InterfaceType) -> Self {
         RawInstance {
             fmu,
             c,
@@ -432,9 +444,26 @@ impl RawInstance<'_> {
         self.fmu
     }
 
-    /// The component (FMI 3.0: instance) pointer, for calls of the
-    /// functions that have no wrapper here (the robustness fixtures).
-    pub fn component(&self) -> sys::fmi2Component {
+    /// The fmi2Component of an instance driven through FMI 2.0, for calls
+    /// of the functions that have no wrapper here (the robustness
+    /// fixtures); panics for an FMI 3.0 instance.
+    pub fn component2(&self) -> sys2::fmi2Component {
+        assert_eq!(
+            self.version(),
+            Version::Fmi2,
+            "an FMI 3.0 instance has no fmi2Component"
+        );
+        self.c
+    }
+
+    /// The fmi3Instance of an instance driven through FMI 3.0; panics for
+    /// an FMI 2.0 instance.
+    pub fn instance3(&self) -> sys3::fmi3Instance {
+        assert_eq!(
+            self.version(),
+            Version::Fmi3,
+            "an FMI 2.0 instance has no fmi3Instance"
+        );
         self.c
     }
 
@@ -866,7 +895,7 @@ impl RawInstance<'_> {
     pub fn set_input_derivatives(&self, vrs: &[u32], orders: &[i32], values: &[f64]) -> Status {
         let (v, o, n) = (vrs.as_ptr(), orders.as_ptr(), vrs.len());
         // SAFETY: see the impl comment.
-        unsafe { (self.fmu.fns().set_real_input_derivatives)(self.c, v, n, o, values.as_ptr()) }
+        unsafe { (self.fmu.fns2().set_real_input_derivatives)(self.c, v, n, o, values.as_ptr()) }
     }
 
     /// fmi2SetRealInputDerivatives (FMI 2.0 only).
@@ -879,7 +908,7 @@ impl RawInstance<'_> {
     ) -> Status {
         let (a, b, d) = (ptr_of(&vr, n), ptr_of(&order, n), ptr_of(&v, n));
         // SAFETY: see the impl comment.
-        unsafe { (self.fmu.fns().set_real_input_derivatives)(self.c, a, n, b, d) }
+        unsafe { (self.fmu.fns2().set_real_input_derivatives)(self.c, a, n, b, d) }
     }
     /// fmi2GetRealOutputDerivatives / fmi3GetOutputDerivatives.
     pub fn get_real_output_derivatives(
@@ -935,36 +964,36 @@ impl RawInstance<'_> {
     /// fmi2CancelStep (FMI 2.0 only).
     pub fn cancel_step(&self) -> Status {
         // SAFETY: see the impl comment.
-        unsafe { (self.fmu.fns().cancel_step)(self.c) }
+        unsafe { (self.fmu.fns2().cancel_step)(self.c) }
     }
     /// fmi2GetStatus (FMI 2.0 only).
-    pub fn get_status(&self, kind: sys::fmi2StatusKind, v: Option<&mut Status>) -> Status {
+    pub fn get_status(&self, kind: sys2::fmi2StatusKind, v: Option<&mut Status>) -> Status {
         // SAFETY: see the impl comment.
-        unsafe { (self.fmu.fns().get_status)(self.c, kind, out_ptr(v)) }
+        unsafe { (self.fmu.fns2().get_status)(self.c, kind, out_ptr(v)) }
     }
     /// fmi2GetRealStatus (FMI 2.0 only).
-    pub fn get_real_status(&self, kind: sys::fmi2StatusKind, v: Option<&mut f64>) -> Status {
+    pub fn get_real_status(&self, kind: sys2::fmi2StatusKind, v: Option<&mut f64>) -> Status {
         // SAFETY: see the impl comment.
-        unsafe { (self.fmu.fns().get_real_status)(self.c, kind, out_ptr(v)) }
+        unsafe { (self.fmu.fns2().get_real_status)(self.c, kind, out_ptr(v)) }
     }
     /// fmi2GetIntegerStatus (FMI 2.0 only).
-    pub fn get_integer_status(&self, kind: sys::fmi2StatusKind, v: Option<&mut i32>) -> Status {
+    pub fn get_integer_status(&self, kind: sys2::fmi2StatusKind, v: Option<&mut i32>) -> Status {
         // SAFETY: see the impl comment.
-        unsafe { (self.fmu.fns().get_integer_status)(self.c, kind, out_ptr(v)) }
+        unsafe { (self.fmu.fns2().get_integer_status)(self.c, kind, out_ptr(v)) }
     }
     /// fmi2GetBooleanStatus (FMI 2.0 only).
-    pub fn get_boolean_status(&self, kind: sys::fmi2StatusKind, v: Option<&mut i32>) -> Status {
+    pub fn get_boolean_status(&self, kind: sys2::fmi2StatusKind, v: Option<&mut i32>) -> Status {
         // SAFETY: see the impl comment.
-        unsafe { (self.fmu.fns().get_boolean_status)(self.c, kind, out_ptr(v)) }
+        unsafe { (self.fmu.fns2().get_boolean_status)(self.c, kind, out_ptr(v)) }
     }
     /// fmi2GetStringStatus (FMI 2.0 only).
     pub fn get_string_status(
         &self,
-        kind: sys::fmi2StatusKind,
-        v: Option<&mut sys::fmi2String>,
+        kind: sys2::fmi2StatusKind,
+        v: Option<&mut sys2::fmi2String>,
     ) -> Status {
         // SAFETY: see the impl comment.
-        unsafe { (self.fmu.fns().get_string_status)(self.c, kind, out_ptr(v)) }
+        unsafe { (self.fmu.fns2().get_string_status)(self.c, kind, out_ptr(v)) }
     }
 
     /// The end of the last successful step: fmi2GetRealStatus(
@@ -975,7 +1004,7 @@ impl RawInstance<'_> {
             return self.real(self.fmu.vr("time")).ok();
         }
         let mut t = f64::NAN;
-        (self.get_real_status(sys::fmi2StatusKind_fmi2LastSuccessfulTime, Some(&mut t)) == OK)
+        (self.get_real_status(sys2::fmi2StatusKind_fmi2LastSuccessfulTime, Some(&mut t)) == OK)
             .then_some(t)
     }
 }

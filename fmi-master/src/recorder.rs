@@ -5,9 +5,9 @@
 use std::ffi::{c_char, c_void};
 use std::sync::{Arc, Mutex};
 
-use crate::fns2::{Status, ERROR, WARNING};
+use crate::codes::{Status, ERROR, WARNING};
 use crate::library::lossy;
-use crate::{sys, sys3};
+use crate::{sys2, sys3};
 
 /// One message the FMU sent to the logger.
 #[derive(Clone, Debug)]
@@ -73,11 +73,11 @@ unsafe fn push(env: *mut c_void, status: Status, category: *const c_char, messag
 }
 
 unsafe extern "C" fn record(
-    env: sys::fmi2ComponentEnvironment,
-    _name: sys::fmi2String,
+    env: sys2::fmi2ComponentEnvironment,
+    _name: sys2::fmi2String,
     status: Status,
-    category: sys::fmi2String,
-    message: sys::fmi2String,
+    category: sys2::fmi2String,
+    message: sys2::fmi2String,
 ) {
     // SAFETY: `env` is the recorder passed at instantiation.
     unsafe { push(env, status, category, message) }
@@ -95,11 +95,11 @@ pub(crate) unsafe extern "C" fn record3(
 }
 
 type Fixed = unsafe extern "C" fn(
-    sys::fmi2ComponentEnvironment,
-    sys::fmi2String,
+    sys2::fmi2ComponentEnvironment,
+    sys2::fmi2String,
     Status,
-    sys::fmi2String,
-    sys::fmi2String,
+    sys2::fmi2String,
+    sys2::fmi2String,
 );
 
 /// Which callbacks an instantiation passes.
@@ -113,14 +113,14 @@ pub enum Callbacks {
     NullLogger,
 }
 
-pub(crate) fn callbacks(rec: &Arc<Recorder>) -> sys::fmi2CallbackFunctions {
+pub(crate) fn callbacks(rec: &Arc<Recorder>) -> sys2::fmi2CallbackFunctions {
     // SAFETY: the layer calls the logger with exactly the five fixed
     // arguments and no variadic ones (it formats in Rust and doubles every
     // '%'); on the supported C ABIs (x86-64 SysV and Windows, AArch64) fixed
     // arguments are passed identically to a variadic and a non-variadic
     // function. Stable Rust cannot define a C-variadic function.
-    let logger = unsafe { std::mem::transmute::<Fixed, sys::fmi2CallbackLogger>(record as Fixed) };
-    sys::fmi2CallbackFunctions {
+    let logger = unsafe { std::mem::transmute::<Fixed, sys2::fmi2CallbackLogger>(record as Fixed) };
+    sys2::fmi2CallbackFunctions {
         logger,
         allocateMemory: None,
         freeMemory: None,

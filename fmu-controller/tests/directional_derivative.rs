@@ -17,7 +17,7 @@ use nalgebra::Vector3;
 
 fn fmus() -> [RawFmu; 2] {
     [
-        RawFmu::linked(fmi_master::linked_fns!(heli_controller)),
+        RawFmu::linked2(fmi_master::linked_fns2!(heli_controller)),
         RawFmu::linked3(fmi_master::linked_fns3!(heli_controller)),
     ]
 }
@@ -145,7 +145,7 @@ fn points(fmu: &RawFmu) -> Vec<(&'static str, Point, f64)> {
 
 /// An instance of `fmu` following the external reference (reference 0),
 /// initialised, in Continuous-Time Mode (Model Exchange) or Step Mode.
-fn initialised(fmu: &RawFmu, ty: fmi_master::sys::fmi2Type) -> RawInstance<'_> {
+fn initialised(fmu: &RawFmu, ty: fmi_master::codes::InterfaceType) -> RawInstance<'_> {
     let inst = fmu.instantiate("jacobian", ty);
     assert_eq!(inst.setup_experiment(None, 0.0, None), OK);
     assert_eq!(inst.set_integer(&[fmu.vr("reference")], &[0]), OK);

@@ -21,8 +21,8 @@ fn variable_table_is_valid() {
 
 #[test]
 fn instances_start_at_the_xml_starts() {
-    fmi_master::testkit::assert_instances_start_at_the_xml_starts(&RawFmu::linked(
-        fmi_master::linked_fns!(heli_controller),
+    fmi_master::testkit::assert_instances_start_at_the_xml_starts(&RawFmu::linked2(
+        fmi_master::linked_fns2!(heli_controller),
     ));
     fmi_master::testkit::assert_instances_start_at_the_xml_starts(&RawFmu::linked3(
         fmi_master::linked_fns3!(heli_controller),

@@ -12,7 +12,7 @@ use nalgebra::Matrix3;
 
 fn fmus() -> [RawFmu; 2] {
     [
-        RawFmu::linked(fmi_master::linked_fns!(heli_controller)),
+        RawFmu::linked2(fmi_master::linked_fns2!(heli_controller)),
         RawFmu::linked3(fmi_master::linked_fns3!(heli_controller)),
     ]
 }

@@ -67,7 +67,7 @@ fn points(fmu: &RawFmu) -> Vec<Point> {
 #[test]
 fn directional_derivatives_equal_central_differences() {
     for fmu in [
-        RawFmu::linked(fmi_master::linked_fns!(heli_plant_hifi)),
+        RawFmu::linked2(fmi_master::linked_fns2!(heli_plant_hifi)),
         RawFmu::linked3(fmi_master::linked_fns3!(heli_plant_hifi)),
     ] {
         let worst = testkit::assert_directional_derivatives_match::<PlantHiFiModel>(

@@ -9,8 +9,8 @@ static A: CountingAlloc = CountingAlloc;
 
 #[test]
 fn hot_path_does_not_allocate() {
-    fmi_master::testkit::assert_hot_path_does_not_allocate(RawFmu::linked(
-        fmi_master::linked_fns!(heli_plant_hifi),
+    fmi_master::testkit::assert_hot_path_does_not_allocate(RawFmu::linked2(
+        fmi_master::linked_fns2!(heli_plant_hifi),
     ));
     fmi_master::testkit::assert_hot_path_does_not_allocate(RawFmu::linked3(
         fmi_master::linked_fns3!(heli_plant_hifi),

@@ -9,7 +9,7 @@ use heli::hifi::Rng;
 use heli_plant::{PlantModel, STATES};
 
 fn fmu() -> RawFmu {
-    RawFmu::linked(fmi_master::linked_fns!(heli_plant))
+    RawFmu::linked2(fmi_master::linked_fns2!(heli_plant))
 }
 
 /// Hover at the input starts, then 20 random states (any attitude, |q| off

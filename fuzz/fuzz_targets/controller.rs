@@ -11,6 +11,6 @@ use libfuzzer_sys::fuzz_target;
 static FMU: OnceLock<RawFmu> = OnceLock::new();
 
 fuzz_target!(|data: &[u8]| {
-    let fmu = FMU.get_or_init(|| RawFmu::linked(fmi_master::linked_fns!(heli_controller)));
+    let fmu = FMU.get_or_init(|| RawFmu::linked2(fmi_master::linked_fns2!(heli_controller)));
     fmi_master::fuzz::run(fmu, data);
 });

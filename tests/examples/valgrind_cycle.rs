@@ -8,7 +8,7 @@
 
 use std::path::PathBuf;
 
-use fmi_master::raw::{RawFmu, RawState, CS, OK};
+use fmi_master::raw::{RawFmu, RawState, Version, CS, OK};
 
 fn main() {
     let repeats: usize = std::env::args()
@@ -25,8 +25,8 @@ fn main() {
         // fmi2 functions of the binary are called, as by any master.
         let xml_path = root.join(format!("modelDescription/{name}.xml"));
         let xml = std::fs::read_to_string(&xml_path).expect("modelDescription/*.xml");
-        let fmu =
-            RawFmu::load_with_model_description(&path, &xml).unwrap_or_else(|e| panic!("{e}"));
+        let fmu = RawFmu::load_with_model_description(&path, Version::Fmi2, &xml)
+            .unwrap_or_else(|e| panic!("{e}"));
         let outputs = fmu.vrs("output");
         let mut y = vec![0.0; outputs.len()];
         let mut first: Option<Vec<u64>> = None;

@@ -14,8 +14,8 @@
 use std::path::Path;
 
 use fmi_master::archive;
-use fmi_master::raw::{RawFmu, RawInstance, RawState, Status, CS, ME, OK};
-use fmi_master::sys;
+use fmi_master::raw::{InterfaceType, RawFmu, RawInstance, RawState, Status, Version, CS, ME, OK};
+use fmi_master::sys2;
 
 use crate::trajectory::Trajectory;
 
@@ -36,11 +36,11 @@ impl Pair {
     /// functions with the FMI 2.0 model description it carries (one binary
     /// serves both versions; build-fmu checks that description is the FMI
     /// 2.0 archive's).
-    pub fn load(controller: &Path, plant: &Path, ty: sys::fmi2Type) -> Result<Pair, String> {
+    pub fn load(controller: &Path, plant: &Path, ty: InterfaceType) -> Result<Pair, String> {
         let load = |path: &Path| {
             let fmu = archive::unpack(path)?;
             if fmu.is_fmi3() {
-                RawFmu::load(&fmu.binary(ty)?)
+                RawFmu::load(&fmu.binary(ty)?, Version::Fmi2)
             } else {
                 fmu.load(ty)
             }
@@ -410,7 +410,7 @@ pub fn model_exchange(pair: &Pair, start: f64, stop: f64, h: f64) -> Result<Traj
             let mut needed = false;
             next = f64::INFINITY;
             for (inst, name) in both {
-                let mut info = sys::fmi2EventInfo::default();
+                let mut info = sys2::fmi2EventInfo::default();
                 check(
                     inst,
                     inst.new_discrete_states(Some(&mut info)),

@@ -470,7 +470,7 @@ fn driven_exactly(fmu: &RawFmu, stop: f64) -> Vec<f64> {
     assert_eq!(inst.setup_experiment(None, 0.0, Some(stop)), OK);
     assert_eq!(inst.enter_initialization_mode(), OK);
     assert_eq!(inst.exit_initialization_mode(), OK);
-    let mut info = fmi_master::sys::fmi2EventInfo::default();
+    let mut info = fmi_master::sys2::fmi2EventInfo::default();
     assert_eq!(inst.new_discrete_states(Some(&mut info)), OK);
     assert_eq!(inst.enter_continuous_time_mode(), OK);
     let n = fmu.n_states;

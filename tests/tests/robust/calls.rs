@@ -7,12 +7,12 @@
 
 use std::ptr;
 
-use fmi_master::fns2::Fns;
+use fmi_master::fns2::Fns2;
 use fmi_master::fns3::Fns3;
 use fmi_master::raw::{Abi, RawFmu, RawInstance, RawState, Status, OK};
-use fmi_master::{sys, sys3};
+use fmi_master::{sys2, sys3};
 
-type C = sys::fmi2Component;
+type C = sys2::fmi2Component;
 
 /// The calls by name, on an instance of either version.
 pub trait Calls {
@@ -34,7 +34,7 @@ impl Calls for RawInstance<'_> {
         let input = fmu.vrs("input")[0];
         let start = fmu.start(input).unwrap_or(0.0);
         let mut x = vec![0.0; nx.max(1)];
-        let kind_last = sys::fmi2StatusKind_fmi2LastSuccessfulTime;
+        let kind_last = sys2::fmi2StatusKind_fmi2LastSuccessfulTime;
         Some(match name {
             "fmi2SetDebugLogging" => self.set_debug_logging(false, Some(&[])),
             "fmi2SetupExperiment" => self.setup_experiment(None, 0.0, None),
@@ -138,15 +138,15 @@ impl Calls for RawInstance<'_> {
             "fmi2CancelStep" => self.cancel_step(),
             "fmi2GetStatus" => {
                 let mut st = OK;
-                self.get_status(sys::fmi2StatusKind_fmi2DoStepStatus, Some(&mut st))
+                self.get_status(sys2::fmi2StatusKind_fmi2DoStepStatus, Some(&mut st))
             }
             "fmi2GetRealStatus" => self.get_real_status(kind_last, Some(&mut 0.0)),
             "fmi2GetIntegerStatus" => self.get_integer_status(kind_last, Some(&mut 0)),
             "fmi2GetBooleanStatus" => {
-                self.get_boolean_status(sys::fmi2StatusKind_fmi2Terminated, Some(&mut 0))
+                self.get_boolean_status(sys2::fmi2StatusKind_fmi2Terminated, Some(&mut 0))
             }
             "fmi2GetStringStatus" => self.get_string_status(
-                sys::fmi2StatusKind_fmi2PendingStatus,
+                sys2::fmi2StatusKind_fmi2PendingStatus,
                 Some(&mut ptr::null()),
             ),
             _ if name.starts_with("fmi3") => return call3(self, name),
@@ -203,7 +203,7 @@ fn call3(inst: &RawInstance, name: &str) -> Option<Status> {
     if name == "fmi3DoStep" {
         return inst.call("fmi2DoStep");
     }
-    let c = inst.component();
+    let c = inst.instance3();
     let vr = ptr::null::<u32>();
     let mut n = 0usize;
     // SAFETY: `c` is the live instance of `inst`, created by the FMU
@@ -289,17 +289,17 @@ pub fn null_component_calls(fmu: &RawFmu) -> Vec<(&'static str, Status)> {
     }
 }
 
-fn null_component_calls2(f: &Fns) -> Vec<(&'static str, Status)> {
+fn null_component_calls2(f: &Fns2) -> Vec<(&'static str, Status)> {
     let n: C = ptr::null_mut();
     let vr = [0u32];
     let mut x = [0.0f64; 1];
     let mut i = [0i32; 1];
-    let mut s: sys::fmi2FMUstate = ptr::null_mut();
+    let mut s: sys2::fmi2FMUstate = ptr::null_mut();
     let mut st = OK;
     let mut sz = 0usize;
     let mut b = 0i32;
-    let mut e = sys::fmi2EventInfo::default();
-    let mut strp: sys::fmi2String = ptr::null();
+    let mut e = sys2::fmi2EventInfo::default();
+    let mut strp: sys2::fmi2String = ptr::null();
     let bytes = [0u8; 8];
     let mut out = [0u8; 8];
     // SAFETY: a null component is detected first by every function; all

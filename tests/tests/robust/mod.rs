@@ -9,7 +9,7 @@ use std::path::PathBuf;
 
 pub mod calls;
 
-pub type Ty = fmi_master::sys::fmi2Type;
+pub type Ty = fmi_master::codes::InterfaceType;
 #[allow(unused_imports)]
 pub use fmi_master::raw::{
     RawFmu, RawInstance, RawState, Status, Version, CS, DISCARD, ERROR, ME, OK, WARNING,
@@ -60,7 +60,7 @@ pub fn so_path(id: &str) -> PathBuf {
 }
 
 pub fn load(id: &str, version: Version) -> RawFmu {
-    RawFmu::load_version(&so_path(id), version).unwrap_or_else(|e| panic!("{e}"))
+    RawFmu::load(&so_path(id), version).unwrap_or_else(|e| panic!("{e}"))
 }
 
 pub fn controller(version: Version) -> RawFmu {
