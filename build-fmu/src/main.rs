@@ -34,6 +34,8 @@ use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+use clap::Parser;
+
 use fmi_master::fns2::FMI2_FUNCTIONS;
 use fmi_master::fns3::FMI3_FUNCTIONS;
 use fmi_master::library::Library;
@@ -110,34 +112,54 @@ fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
-const USAGE: &str = "usage: build-fmu [--out DIR] [--bless] [--skip-build] [--no-windows] \
-                     | --windows-env | --env aarch64-linux|x86_64-windows";
+/// Build the FMU libraries for every platform and package each FMU as an
+/// FMI 2.0 and an FMI 3.0 archive (dist/, dist/fmi3/), plus the SSP systems;
+/// check every binary and archive it writes.
+#[derive(Parser, Debug)]
+#[command(
+    name = "build-fmu",
+    version,
+    after_help = "Environment: HELI_FMU_PLATFORMS=TUPLE,... builds those platforms only \
+                  (FMI 3.0 tuples; x86_64-linux among them); HELI_FMU_WINDOWS=0 no Windows \
+                  binaries."
+)]
+struct Cli {
+    /// Where the archives go [default: the workspace's dist/].
+    #[arg(long, value_name = "DIR")]
+    out: Option<PathBuf>,
+    /// Rewrite the checked-in modelDescription/ files and README tables
+    /// from the code (after an intended interface change).
+    #[arg(long)]
+    bless: bool,
+    /// Package the libraries built before, without building them.
+    #[arg(long)]
+    skip_build: bool,
+    /// No Windows binaries (as HELI_FMU_WINDOWS=0).
+    #[arg(long)]
+    no_windows: bool,
+    /// Only print the environment any other cargo build for Windows needs.
+    #[arg(long, exclusive = true)]
+    windows_env: bool,
+    /// Only print the environment any other cargo build for this cross
+    /// target needs.
+    #[arg(long, value_name = "TUPLE", value_parser = ["aarch64-linux", "x86_64-windows"], exclusive = true)]
+    env: Option<String>,
+}
 
 fn parse_options(root: &Path) -> Result<Options, String> {
-    let mut opts = Options {
-        out: root.join("dist"),
-        bless: false,
-        skip_build: false,
+    let cli = Cli::parse();
+    let opts = Options {
+        out: cli.out.unwrap_or_else(|| root.join("dist")),
+        bless: cli.bless,
+        skip_build: cli.skip_build,
         platforms: std::env::var("HELI_FMU_PLATFORMS")
             .ok()
             .filter(|v| !v.trim().is_empty())
             .map(|v| v.split(',').map(|p| p.trim().to_owned()).collect()),
-        windows: std::env::var("HELI_FMU_WINDOWS").map_or(true, |v| v != "0"),
-        windows_env: false,
-        env_of: None,
+        windows: !cli.no_windows && std::env::var("HELI_FMU_WINDOWS").map_or(true, |v| v != "0"),
+        windows_env: cli.windows_env,
+        env_of: cli.env,
     };
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        match a.as_str() {
-            "--bless" => opts.bless = true,
-            "--skip-build" => opts.skip_build = true,
-            "--no-windows" => opts.windows = false,
-            "--windows-env" => opts.windows_env = true,
-            "--env" => opts.env_of = Some(args.next().ok_or("--env needs a platform")?),
-            "--out" => opts.out = PathBuf::from(args.next().ok_or("--out needs a directory")?),
-            _ => return Err(format!("unknown argument {a}; {USAGE}")),
-        }
-    }
     if let Some(names) = &opts.platforms {
         for n in names {
             if !PLATFORMS.iter().any(|p| p.fmi3 == n) {
@@ -590,7 +612,7 @@ fn run() -> Result<(), String> {
         let env = match platform.as_str() {
             "aarch64-linux" => aarch64_toolchain()?,
             "x86_64-windows" => vec![windows_bindgen_env(&windows_toolchain()?)],
-            other => return Err(format!("--env {other}: no such cross target; {USAGE}")),
+            other => return Err(format!("--env {other}: no such cross target")),
         };
         for (name, value) in env {
             println!("{name}={value}");

@@ -135,24 +135,28 @@ fn zig_lib(root: &Path) -> Result<PathBuf, String> {
         .ok_or_else(|| format!("zig beside {exe} has no lib/libc/darwin/libSystem.tbd"))
 }
 
-/// The link-time stand-in for macOS's libSystem that ld64.lld reads: zig's
-/// text stub (`.tbd`, the symbols and install name of the real library,
-/// no code) less the `arm64e.x1` targets lld does not know, also as
-/// libc.tbd and libm.tbd (rustc links -lSystem -lc -lm; in Apple's SDK
-/// those two are the same stub). Written below `target/`.
-fn macos_stubs(root: &Path, zig_lib: &Path) -> Result<PathBuf, String> {
+/// A macOS SDK as far as linking needs one: `usr/lib` holding the link-time
+/// stand-in for libSystem that ld64.lld reads, zig's text stub (`.tbd`,
+/// the symbols and install name of the real library, no code) less the
+/// `arm64e.x1` targets lld does not know, also as libc.tbd and libm.tbd
+/// (rustc links -lSystem -lc -lm; in Apple's SDK those two are the same
+/// stub). Written below `target/`. It is the builds' `SDKROOT`: rustc then
+/// passes it to lld as the system library root instead of asking Xcode's
+/// `xcrun` for one (which this machine has not) and warning for each crate.
+fn macos_sdk(root: &Path, zig_lib: &Path) -> Result<PathBuf, String> {
     let source = zig_lib.join("libc/darwin/libSystem.tbd");
     let text = fs::read_to_string(&source).map_err(|e| format!("{}: {e}", source.display()))?;
     let stub = without_unknown_targets(&text);
-    let dir = target_dir(root).join("macos-stubs");
-    fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let sdk = target_dir(root).join("macos-sdk");
+    let lib = sdk.join("usr/lib");
+    fs::create_dir_all(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
     for name in ["libSystem.tbd", "libc.tbd", "libm.tbd"] {
-        let path = dir.join(name);
+        let path = lib.join(name);
         if fs::read_to_string(&path).ok().as_deref() != Some(stub.as_str()) {
             fs::write(&path, &stub).map_err(|e| format!("{}: {e}", path.display()))?;
         }
     }
-    Ok(dir)
+    Ok(sdk)
 }
 
 /// `tbd` text without the `arm64e.x1-*` entries of its target lists (each
@@ -206,15 +210,15 @@ fn darwin_toolchain(root: &Path, p: &Platform) -> Result<Env, String> {
         return Err("cargo-zigbuild (PyPI, in .venv) is not installed".into());
     }
     let zig_lib = zig_lib(root)?;
-    let stubs = macos_stubs(root, &zig_lib)?;
+    let sdk = macos_sdk(root, &zig_lib)?;
     let lld = rust_lld()?;
     let flags = [
         format!("-Clinker={}", export_linker()?),
         "-Clinker-flavor=ld64.lld".into(),
-        format!("-Clink-arg=-L{}", stubs.display()),
     ];
     Ok(vec![
         ("PATH".into(), venv_path(root)),
+        ("SDKROOT".into(), sdk.display().to_string()),
         (
             "MACOSX_DEPLOYMENT_TARGET".into(),
             deployment_target(p).into(),

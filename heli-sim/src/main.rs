@@ -7,12 +7,46 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::process::ExitCode;
 
+use clap::error::ErrorKind;
+use clap::{CommandFactory, Parser};
 use fmi_core::{ValueReference, Variable};
 use heli::sim::{self, Sample, SimConfig};
 use heli::{ControllerParams, PlantParams, PlantState};
 
-const USAGE: &str = "usage: heli-sim [--csv PATH] [--stop-time S] [--step S] \
-[--mass-drop-fraction F] [--output-interval S]";
+/// The paper's scenario flown in-process (no FMI calls): controller and
+/// plant exchanging values at each communication step; a summary on stdout,
+/// with --csv the run as a CSV (its columns the FMUs' output names).
+#[derive(Parser, Debug)]
+#[command(name = "heli-sim", version)]
+struct Cli {
+    /// Write the run to this CSV file.
+    #[arg(long, value_name = "PATH")]
+    csv: Option<String>,
+    /// Stop time [s] (the run starts at 0 s).
+    #[arg(long, value_name = "S", value_parser = positive, default_value_t = SimConfig::default().stop_time)]
+    stop_time: f64,
+    /// Communication step [s].
+    #[arg(long, value_name = "S", value_parser = positive, default_value_t = SimConfig::default().step)]
+    step: f64,
+    /// Fraction of the mass lost at the mass drop (0 disables).
+    #[arg(long, value_name = "F", default_value_t = PlantParams::default().mass_drop_fraction)]
+    mass_drop_fraction: f64,
+    /// Interval of the CSV rows [s].
+    #[arg(long, value_name = "S", value_parser = positive, default_value_t = 0.01)]
+    output_interval: f64,
+}
+
+/// A number, finite and > 0.
+fn positive(text: &str) -> Result<f64, String> {
+    let x: f64 = text
+        .parse()
+        .map_err(|_| format!("'{text}' is not a number"))?;
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(format!("{x} is not finite and > 0"))
+    }
+}
 
 /// Where a column's value comes from: an output of the plant or of the
 /// controller, by its value reference.
@@ -83,51 +117,6 @@ fn columns() -> Vec<Column> {
     cols
 }
 
-struct Args {
-    csv: Option<String>,
-    config: SimConfig,
-    mass_drop_fraction: f64,
-}
-
-fn parse_args() -> Result<Args, String> {
-    let mut csv = None;
-    let mut config = SimConfig::default();
-    let mut mass_drop_fraction = PlantParams::default().mass_drop_fraction;
-    let mut output_interval = 0.01;
-    let mut args = std::env::args().skip(1);
-    while let Some(flag) = args.next() {
-        if flag == "--help" || flag == "-h" {
-            return Err(USAGE.to_string());
-        }
-        let value = args
-            .next()
-            .ok_or_else(|| format!("{flag} needs a value\n{USAGE}"))?;
-        let number = || {
-            value
-                .parse::<f64>()
-                .map_err(|_| format!("{flag}: '{value}' is not a number"))
-        };
-        match flag.as_str() {
-            "--csv" => csv = Some(value.clone()),
-            "--stop-time" => config.stop_time = number()?,
-            "--step" => config.step = number()?,
-            "--mass-drop-fraction" => mass_drop_fraction = number()?,
-            "--output-interval" => output_interval = number()?,
-            _ => return Err(format!("unknown flag {flag}\n{USAGE}")),
-        }
-    }
-    let valid = config.step > 0.0 && config.stop_time > config.start_time; // false for NaN
-    if !valid {
-        return Err("--step must be > 0 and --stop-time > 0".into());
-    }
-    config.output_every = ((output_interval / config.step).round() as usize).max(1);
-    Ok(Args {
-        csv,
-        config,
-        mass_drop_fraction,
-    })
-}
-
 fn write_header(w: &mut impl Write, columns: &[Column]) -> std::io::Result<()> {
     let names: Vec<&str> = columns.iter().map(|c| c.name).collect();
     writeln!(w, "t,{}", names.join(","))
@@ -154,17 +143,25 @@ fn write_row(w: &mut impl Write, columns: &[Column], s: &Sample) -> std::io::Res
 }
 
 fn main() -> ExitCode {
-    let args = match parse_args() {
-        Ok(a) => a,
-        Err(msg) => {
-            eprintln!("{msg}");
-            return ExitCode::from(2);
-        }
+    let args = Cli::parse();
+    let config = SimConfig {
+        stop_time: args.stop_time,
+        step: args.step,
+        output_every: ((args.output_interval / args.step).round() as usize).max(1),
+        ..SimConfig::default()
     };
     let plant = PlantParams {
         mass_drop_fraction: args.mass_drop_fraction,
         ..PlantParams::default()
     };
+    if let Err(e) = plant.validate() {
+        Cli::command()
+            .error(
+                ErrorKind::ValueValidation,
+                format!("--mass-drop-fraction: {e}"),
+            )
+            .exit();
+    }
     let mut writer = match &args.csv {
         Some(path) => match File::create(path) {
             Ok(f) => Some(BufWriter::new(f)),
@@ -184,7 +181,7 @@ fn main() -> ExitCode {
     }
     let mut summary = heli::sim::Summary::default();
     let mut io_error = None;
-    let result = sim::run(plant, ControllerParams::default(), &args.config, |s| {
+    let result = sim::run(plant, ControllerParams::default(), &config, |s| {
         summary.add(s);
         if let Some(w) = writer.as_mut() {
             if let Err(e) = write_row(w, &columns, s) {

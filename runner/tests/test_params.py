@@ -3,6 +3,7 @@ import pytest
 from heli_cosim.connections import build_connections
 from heli_cosim.errors import ParameterError
 from heli_cosim.fmpy_instance import Fmi2Instance
+from heli_cosim.fmu_log import FmuLog
 from heli_cosim.parameters import apply_assignments, parse_set, resolve_parameters
 
 
@@ -120,3 +121,29 @@ def test_a_value_the_fmu_refuses_is_a_parameter_error_naming_it(sides):
     a, _ = _resolve(sides, ["controller.m=8", "reference=7"])
     with pytest.raises(ParameterError, match=r"the controller FMU refused reference \(Integer\): fmi2SetInteger"):
         apply_assignments(Fmi2Instance(Refusing(), "controller"), [x for x in a if x.role == "controller"])
+
+
+class Explaining(Sink):
+    """Logs its reason with status error, then refuses, as the FMUs do."""
+
+    def __init__(self, log):
+        super().__init__()
+        self.log = log
+
+    def setInteger(self, vrs, vals):
+        FmuLog._route(self.log.env, 3, b"fmi2SetInteger: value 7 for 'reference' (vr 50) is outside [0, 2]")
+        raise RuntimeError("fmi2SetInteger failed with status 3 (error).")
+
+
+def test_the_error_of_a_refused_value_is_the_fmus_own_reason(sides):
+    a, _ = _resolve(sides, ["reference=7"])
+    log = FmuLog(echo=False)
+    try:
+        with pytest.raises(ParameterError) as e:
+            apply_assignments(Fmi2Instance(Explaining(log), "controller"), a)
+    finally:
+        log.close()
+    assert str(e.value) == (
+        "the controller FMU refused reference (Integer): fmi2SetInteger: value 7 for 'reference' (vr 50) "
+        "is outside [0, 2]"
+    )

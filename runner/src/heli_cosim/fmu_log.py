@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import logging
-from collections.abc import Callable
+import threading
+from collections.abc import Callable, Iterator
 from ctypes import byref
 from typing import Any
 
@@ -12,6 +14,23 @@ logger = logging.getLogger(__name__)
 
 #: fmi2Status / fmi3Status names, by value (the same in both versions)
 STATUS_NAMES = ("OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING")
+
+#: this thread's open `problems_during` blocks, each the list it fills
+_listening = threading.local()
+
+
+@contextlib.contextmanager
+def problems_during() -> Iterator[list[str]]:
+    """The messages FMUs log with a status other than OK while the block
+    runs (in this thread, any instance), in order: what an FMU said of the
+    call of it that raised."""
+    heard: list[str] = []
+    stack: list[list[str]] = _listening.__dict__.setdefault("stack", [])
+    stack.append(heard)
+    try:
+        yield heard
+    finally:
+        stack.remove(heard)
 
 
 class FmuLog:
@@ -90,6 +109,9 @@ class FmuLog:
             logger.info("[%s] %s", label, text)
         if log is not None and status != 0:
             log.problems = (log.problems + [text])[-log.KEEP :]
+        if status != 0:
+            for heard in getattr(_listening, "stack", ()):
+                heard.append(text)
 
     def last_problem(self) -> str | None:
         """The last message logged with a status other than OK."""

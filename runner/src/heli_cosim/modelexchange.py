@@ -23,6 +23,7 @@ from .connections import Side
 from .cosim import experiment_times
 from .errors import RunnerError
 from .fmi import DiscreteStates, FmuInstance, Interface
+from .fmu_log import problems_during
 from .instances import Coupling, Recorder, Setup, instance_pair, prepare
 from .progress import Progress
 
@@ -177,12 +178,14 @@ def me_instances(
 
     from .cosim import initialize
 
-    try:
-        coupling = initialize(ctrl, plant, setup, start, stop, tolerance=rtol)
-    except RunnerError:  # says what failed already; a refused value keeps its exit code
-        raise
-    except Exception as e:
-        raise RunnerError(f"model exchange failed in initialisation at t = {start:.6g} s: {e}") from e
+    with problems_during() as said:
+        try:
+            coupling = initialize(ctrl, plant, setup, start, stop, tolerance=rtol)
+        except RunnerError:  # says what failed already; a refused value keeps its exit code
+            raise
+        except Exception as e:  # the FMU's own reason, else the call that failed
+            why = said[-1] if said else e
+            raise RunnerError(f"model exchange failed in initialisation at t = {start:.6g} s: {why}") from e
     loop = Loop(ctrl, plant, setup, coupling)
     if loop.n == 0:
         raise RunnerError("neither FMU has continuous states; use --interface co-simulation")

@@ -16,6 +16,7 @@ import numpy as np
 from .connections import load_side
 from .errors import RunnerError
 from .fmi import FmiVersion, Interface, Variable
+from .fmu_log import problems_during
 from .instances import Instance, RealIO
 from .modelexchange import MAX_EVENT_ITERATIONS, States
 from .parameters import Assignment, apply_assignments, convert_value
@@ -53,17 +54,18 @@ class OperatingPoint:
         self.nx = len(self.state_names)
         self._held = Instance(side, Interface.MODEL_EXCHANGE)
         self.instance = self._held.instance
-        try:
-            self.provides_directional_derivative = provides_directional_derivatives(
-                md, self._held.dir, side.fmi_version
-            )
-            self._initialize(parameters or {})
-        except RunnerError:
-            self.close()
-            raise
-        except Exception as e:  # an FMU refused (fmpy raises FMICallException)
-            self.close()
-            raise RunnerError(f"cannot initialise {self.what}: {e}") from e
+        with problems_during() as said:
+            try:
+                self.provides_directional_derivative = provides_directional_derivatives(
+                    md, self._held.dir, side.fmi_version
+                )
+                self._initialize(parameters or {})
+            except RunnerError:
+                self.close()
+                raise
+            except Exception as e:  # an FMU refused (fmpy raises FMICallException): its reason
+                self.close()
+                raise RunnerError(f"cannot initialise {self.what}: {said[-1] if said else e}") from e
         self._states = States(self.instance, self.nx)
         #: one vectorised real get/set per list of names asked for
         self._io: dict[tuple[str, ...], RealIO] = {}

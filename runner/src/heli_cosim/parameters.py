@@ -10,6 +10,7 @@ from typing import Any
 from .connections import ROLES, Connections, Side
 from .errors import ParameterError, RunnerError
 from .fmi import FLOAT_TYPES, INTEGER_TYPES, FmuInstance, Variable
+from .fmu_log import problems_during
 
 
 @dataclass
@@ -176,13 +177,15 @@ def apply_assignments(instance: FmuInstance, assignments: Sequence[Assignment]) 
         vrs.append(a.var.valueReference)
         vals.append(a.value)
     for type_name, (vrs, vals) in groups.items():
-        try:
-            instance.set_values(type_name, vrs, vals)
-        except RunnerError:
-            raise
-        except Exception as e:  # the FMU refused a value (fmpy raises FMICallException)
-            names = ", ".join(a.var.name for a in assignments if a.var.type == type_name)
-            raise ParameterError(f"the {instance.role} FMU refused {names} ({type_name}): {e}") from e
+        with problems_during() as said:
+            try:
+                instance.set_values(type_name, vrs, vals)
+            except RunnerError:
+                raise
+            except Exception as e:  # the FMU refused a value (fmpy raises FMICallException)
+                names = ", ".join(a.var.name for a in assignments if a.var.type == type_name)
+                why = said[-1] if said else str(e)  # the FMU's own reason, else the failed call
+                raise ParameterError(f"the {instance.role} FMU refused {names} ({type_name}): {why}") from e
 
 
 def value_with_overrides(side: Side, name: str, assignments: Iterable[Assignment], default: Any = None) -> Any:

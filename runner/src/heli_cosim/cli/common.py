@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import logging
+import os
 import sys
 import warnings
 from collections.abc import Callable, Iterator
@@ -17,12 +18,39 @@ from ..errors import RunnerError
 INTERRUPTED = 130
 
 
+def positive(text: str) -> float:
+    """An option's number, > 0 (infinity too: no limit)."""
+    try:
+        x = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not x > 0:  # NaN too
+        raise argparse.ArgumentTypeError(f"{text} is not > 0")
+    return x
+
+
+def _directory(path: str) -> str:
+    """An `--out` value: a directory, or no file yet (`make_out` makes it)."""
+    if os.path.exists(path) and not os.path.isdir(path):
+        raise argparse.ArgumentTypeError(f"{path} exists and is not a directory")
+    return path
+
+
 def add_out(p: argparse.ArgumentParser, default: str | None = "results") -> None:
     """`--out DIR`: where a command writes its files (required without a default)."""
     if default is None:
-        p.add_argument("--out", required=True, help="output directory")
+        p.add_argument("--out", required=True, type=_directory, help="output directory")
     else:
-        p.add_argument("--out", default=default, help="output directory (default: %(default)s/)")
+        p.add_argument("--out", default=default, type=_directory, help="output directory (default: %(default)s/)")
+
+
+def make_out(path: str) -> None:
+    """The `--out` directory made, before a command flies anything; a
+    RunnerError naming the option if it cannot be."""
+    try:
+        os.makedirs(path, exist_ok=True)
+    except OSError as e:
+        raise RunnerError(f"--out: cannot make the directory {path}: {e.strerror or e}") from None
 
 
 def add_set(p: argparse.ArgumentParser, help: str) -> None:

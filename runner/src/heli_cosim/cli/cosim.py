@@ -18,7 +18,18 @@ from ..fmi import FmiVersion, Interface
 from ..instances import prepare
 from ..modelexchange import METHODS
 from ..parameters import parse_set
-from .common import add_out, add_quiet, add_set, configure_logging, option, run, say_unless, show_warnings
+from .common import (
+    add_out,
+    add_quiet,
+    add_set,
+    configure_logging,
+    make_out,
+    option,
+    positive,
+    run,
+    say_unless,
+    show_warnings,
+)
 
 if TYPE_CHECKING:
     from ..report import FlownRun
@@ -81,9 +92,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     me = p.add_argument_group("model exchange")
     me.add_argument("--method", choices=METHODS, default="RK45", help="scipy solver (default: %(default)s)")
-    me.add_argument("--rtol", type=float, default=1e-8, help="relative tolerance (default: %(default)s)")
-    me.add_argument("--atol", type=float, default=1e-8, help="absolute tolerance (default: %(default)s)")
-    me.add_argument("--max-step", type=float, default=math.inf, help="maximum solver step [s] (default: none)")
+    me.add_argument("--rtol", type=positive, default=1e-8, help="relative tolerance (default: %(default)s)")
+    me.add_argument("--atol", type=positive, default=1e-8, help="absolute tolerance (default: %(default)s)")
+    me.add_argument("--max-step", type=positive, default=math.inf, help="maximum solver step [s] (default: none)")
     add_out(p)
     p.add_argument("--no-plots", action="store_true", help="do not write PNG figures")
     add_quiet(p)
@@ -141,6 +152,7 @@ def _fly(
     controller = load_side(args.controller, "controller")
     plant = load_side(args.plant, "plant")
     setup = prepare(controller, plant, params)
+    make_out(args.out)
     say(f"controller: {args.controller} ({controller.md.modelName}, FMI {controller.fmi_version.value})")
     say(f"plant:      {args.plant} ({plant.md.modelName}, FMI {plant.fmi_version.value})")
     say(setup.connections.report())
@@ -203,7 +215,6 @@ def _fly(
     )
 
     kappa = kappa_f(controller, setup.assignments)
-    os.makedirs(args.out, exist_ok=True)
     csv_path = os.path.join(args.out, "closed_loop.csv")
     write_csv(names, data, csv_path)
     buses = contract(controller, plant)

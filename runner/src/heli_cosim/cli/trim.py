@@ -46,7 +46,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                     json.dump(trim.to_json(args.plant, problem.interface), f, indent=2)
                     f.write("\n")
             except OSError as e:
-                raise RunnerError(f"--out: {e}") from e
+                raise RunnerError(f"--out: cannot write {args.out}: {e.strerror or e}") from e
         return 0
 
     return run("heli-trim", body)
