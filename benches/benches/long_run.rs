@@ -1,13 +1,14 @@
 //! One simulated hour of the closed loop at 1 ms through the C ABI of both
 //! real FMUs (plant mass_drop_fraction = 0, controller reference = 2: hover
-//! at p_hover, which stays bounded forever): R stays orthonormal to 1e-12
-//! and the resident memory stays flat.
+//! at p_hover, which stays bounded forever): prints how far R strays from
+//! orthonormal, the resident memory after 10 s and at the end, and the
+//! distance to the hover point; panics if R strays beyond 1e-12, the memory
+//! grows by more than 256 KiB or the hover drifts beyond 1 m.
 //!
-//! cargo test --release -p tests --test long_run -- --ignored --nocapture
+//! cargo bench -p benches --bench long_run       (BENCH_QUICK=1: one simulated minute)
 
-mod robust;
-
-use robust::*;
+use benches::{controller_path, plant_path, quick};
+use fmi_master::raw::{RawFmu, Version, CS, OK};
 
 /// Resident set size in bytes (/proc/self/statm, field 2, in pages).
 fn rss() -> u64 {
@@ -28,16 +29,19 @@ fn orthonormality_error(r: &[f64]) -> f64 {
     e
 }
 
-#[test]
-#[ignore = "one simulated hour (~1 min in release): run with --ignored"]
-fn one_hour_closed_loop_stays_orthonormal_and_flat() {
-    let (c, p) = (controller(Version::Fmi2), plant(Version::Fmi2));
+fn main() {
+    let load = |path: std::path::PathBuf| {
+        RawFmu::load(&path, Version::Fmi2)
+            .unwrap_or_else(|e| panic!("{e} (build it first: cargo run --release -p build-fmu)"))
+    };
+    let (c, p) = (load(controller_path()), load(plant_path()));
+    let stop = if quick() { 60.0 } else { 3600.0 };
     let ci = c.instantiate("controller", CS);
     let pi = p.instantiate("plant", CS);
     assert_eq!(ci.set_integer(&[c.vr("reference")], &[2]), OK);
     assert_eq!(pi.set_real(&[p.vr("mass_drop_fraction")], &[0.0]), OK);
     for i in [&ci, &pi] {
-        assert_eq!(i.setup_experiment(None, 0.0, Some(3600.0)), OK);
+        assert_eq!(i.setup_experiment(None, 0.0, Some(stop)), OK);
         assert_eq!(i.enter_initialization_mode(), OK);
         assert_eq!(i.exit_initialization_mode(), OK);
     }
@@ -48,7 +52,7 @@ fn one_hour_closed_loop_stays_orthonormal_and_flat() {
     let r_vrs: Vec<u32> = (206..215).collect();
     let (mut meas, mut cmd, mut r) = ([0.0; 18], [0.0; 4], [0.0; 9]);
     let h = 1e-3;
-    let steps = 3_600_000usize;
+    let steps = (stop / h).round() as usize;
     let (mut worst, mut rss_warm) = (0.0f64, 0);
     let t0 = std::time::Instant::now();
     for k in 0..steps {
@@ -76,8 +80,8 @@ fn one_hour_closed_loop_stays_orthonormal_and_flat() {
         .sum::<f64>()
         .sqrt();
     println!(
-        "long run: {steps} steps (3600 s) in {:.1} s; max |RᵀR − I| = {worst:.3e}; \
-         RSS after 10 s {} KiB, after 3600 s {} KiB (growth {} KiB); distance to hover {dist:.2e} m",
+        "long run: {steps} steps ({stop} s) in {:.1} s; max |RᵀR − I| = {worst:.3e}; \
+         RSS after 10 s {} KiB, after {stop} s {} KiB (growth {} KiB); distance to hover {dist:.2e} m",
         t0.elapsed().as_secs_f64(),
         rss_warm / 1024,
         rss_end / 1024,

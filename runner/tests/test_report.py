@@ -29,6 +29,7 @@ from heli_cosim.report.page import envelope
 from heli_cosim.report.run import FlownRun, report_run
 from heli_cosim.setup import prepare
 from heli_cosim.summary import kappa_f, summarize
+from heli_cosim.testing import skip_unless_ci
 
 from browser import PLOTS, Page, chromium_path, pixel_spread
 from fakes import BUSES, controller_variables, plant_variables, write_md
@@ -40,9 +41,7 @@ GAINS = [("alpha_p", "parameter", "Real", 1.0, "fixed"), ("g", "parameter", "Rea
 def chromium() -> str:
     exe = chromium_path()
     if exe is None:
-        if os.environ.get("CI") == "true":
-            pytest.fail("chromium is not installed (scripts/setup.sh installs it)")
-        pytest.skip("chromium is not installed (scripts/setup.sh installs it)")
+        skip_unless_ci("chromium is not installed (scripts/setup.sh installs it)")
     return exe
 
 

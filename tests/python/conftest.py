@@ -2,9 +2,9 @@
 
 A missing build is not skipped: if the FMUs/SSP or the heli-sim reference
 binary are missing, the dependent tests FAIL with an instruction how to build
-them. The one skip is test_fmus.py's check of the win64 binaries when the
-Windows build is switched off (HELI_FMU_WINDOWS=0); it says so, and under CI
-(CI=true) it fails instead (heli_cosim.testing.skip_unless_ci).
+them. The skips are test_fmus.py's checks of the platforms a build left out
+(HELI_FMU_WINDOWS=0, HELI_FMU_PLATFORMS); each says so, and under CI
+(CI=true) fails instead (heli_cosim.testing.skip_unless_ci, as every skip).
 """
 
 from __future__ import annotations

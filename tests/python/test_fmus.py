@@ -290,7 +290,7 @@ def test_every_archive_carries_every_platform_and_fmpy_sees_darwin64(any_fmu):
     five platform tuples; fmpy names a Mac's platform darwin64 on Intel and
     Apple silicon alike and finds it in both versions (README, Platforms)."""
     if os.environ.get("HELI_FMU_PLATFORMS") or os.environ.get("HELI_FMU_WINDOWS") == "0":
-        pytest.skip("HELI_FMU_PLATFORMS / HELI_FMU_WINDOWS=0: not every platform is built")
+        skip_unless_ci("HELI_FMU_PLATFORMS / HELI_FMU_WINDOWS=0: not every platform is built")
     version, path = any_fmu
     md = read_model_description(path)
     ids = {md.coSimulation.modelIdentifier, md.modelExchange.modelIdentifier}

@@ -13,12 +13,12 @@
 //! and say so; a `HELI_FMU_PLATFORMS` without `aarch64-linux` skips them
 //! with a notice.
 
-mod cross;
+mod support;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use cross::{target_dir, Foreign};
+use support::cross::{target_dir, Foreign};
 
 /// The glibc of Debian's AArch64 cross toolchain (libc6-arm64-cross), where
 /// QEMU finds the dynamic loader and libraries of AArch64 programs.

@@ -2,12 +2,12 @@
 //! importer, coupled exactly as `heli::sim::run` couples the in-process
 //! models, and compare the tracked outputs at every communication point.
 
-mod common;
+mod support;
 
-use common::{controller as ctl, import, plant};
 use fmi::fmi2::instance::{CoSimulation, Common};
 use heli::sim::{run, SimConfig};
 use heli::{ControllerParams, PlantParams};
+use support::importer::{controller as ctl, import, plant};
 
 /// p_x, p_y, p_z, T_m, T_t, a_s, b_s, e_R_norm, sigma_hat_x/y/z
 const NAMES: [&str; 11] = [

@@ -4,7 +4,7 @@
 //! `fuzz/` use). A short pass runs with the tests; a long one with
 //! `HELI_FUZZ_INPUTS=200000 cargo test --release -p tests --test fuzz_calls -- --nocapture`.
 
-mod robust;
+mod support;
 
 use fmi_master::fuzz;
 
@@ -30,10 +30,10 @@ fn random_call_sequences_never_crash_or_leak_nan() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(0x5eed_f00d_dead_beef);
     // The interpreter speaks FMI 2.0 (its status and event-info calls).
-    let fmi2 = robust::Version::Fmi2;
+    let fmi2 = support::abi::Version::Fmi2;
     for (id, fmu) in [
-        ("heli_controller", robust::controller(fmi2)),
-        ("heli_plant", robust::plant(fmi2)),
+        ("heli_controller", support::abi::controller(fmi2)),
+        ("heli_plant", support::abi::plant(fmi2)),
     ] {
         let mut rng = XorShift(seed);
         let mut total = fuzz::Stats::default();

@@ -2,10 +2,10 @@
 //! initialization, a few Co-Simulation steps and the Model Exchange entry
 //! points.
 
-mod common;
+mod support;
 
-use common::{controller as ctl, import, plant};
 use fmi::fmi2::instance::{CoSimulation, Common, ModelExchange};
+use support::importer::{controller as ctl, import, plant};
 
 const M: f64 = 8.2;
 const G: f64 = 9.81;

@@ -4,12 +4,12 @@
 //! Continuous-Time Mode in Model Exchange with the states and derivatives
 //! of the model description.
 
-mod common;
+mod support;
 
-use common::{controller as ctl, import, import3, plant};
 use fmi::fmi2::instance::{CoSimulation as _, Common as _};
 use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet, ModelExchange};
 use fmi::traits::FmiImport;
+use support::importer::{controller as ctl, import, import3, plant};
 
 const M: f64 = 8.2;
 const G: f64 = 9.81;

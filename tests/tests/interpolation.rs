@@ -3,11 +3,11 @@
 //! derivatives (FMI 2.0), with their misuse refused like the rest of the
 //! layer.
 
-mod robust;
+mod support;
 
 use fmi_master::intermediate::IntermediateUpdate;
 use fmi_master::recorder::Recorder;
-use robust::*;
+use support::abi::*;
 
 /// The plant's measurement outputs p, v, R (row by row), ω; the
 /// controller's inputs of the same names have these minus 100.

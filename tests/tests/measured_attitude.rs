@@ -4,9 +4,9 @@
 //! once a run above; far from any rotation it returns fmi2Error with a
 //! message naming the defect.
 
-mod robust;
+mod support;
 
-use robust::*;
+use support::abi::*;
 
 const R_VRS: [u32; 9] = [106, 107, 108, 109, 110, 111, 112, 113, 114];
 /// T_m, T_t, a_s, b_s, e_R_norm, U.

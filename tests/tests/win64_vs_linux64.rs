@@ -10,12 +10,12 @@
 //! and say so; outside CI, `HELI_FMU_WINDOWS=0` marks them ignored, the
 //! reason shown beside each in the test output (tests/build.rs).
 
-mod cross;
+mod support;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use cross::{root, target_dir, Foreign};
+use support::cross::{root, target_dir, Foreign};
 
 /// The win64 master; panics when it is not there.
 fn win64_master() -> PathBuf {

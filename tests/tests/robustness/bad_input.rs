@@ -10,8 +10,8 @@ use fmi_master::fns3::FMI3_FUNCTIONS;
 use fmi_master::recorder::{Callbacks, Recorder};
 
 use super::{last_error, NO_INSTANCE};
-use crate::robust::calls::null_component_calls;
-use crate::robust::*;
+use crate::support::abi::calls::null_component_calls;
+use crate::support::abi::*;
 
 /// `status` is fmi2Error with exactly one logged error containing `what`.
 #[track_caller]

@@ -1,7 +1,7 @@
 //! FMU state: rollback bit-exact, bad serialized bytes rejected, reset.
 
 use super::{last_error, trajectory};
-use crate::robust::*;
+use crate::support::abi::*;
 
 fn ready<'a>(fmu: &'a RawFmu) -> RawInstance<'a> {
     let i = fmu.instantiate("run", CS);

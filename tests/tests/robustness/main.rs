@@ -1,24 +1,24 @@
 //! Hardening of the C ABIs of both real FMUs (issue 5), through their
 //! binaries exactly as a master calls them (on Linux `target/release`, on
-//! Windows the DLLs of the packaged archives, see `robust::so_path`):
+//! Windows the DLLs of the packaged archives, see `support::abi::so_path`):
 //! the state tables, bad input, FMU state, reset and threads. One suite,
-//! run for FMI 2.0 and for FMI 3.0 (`robust::fmus`): the tables are data per
+//! run for FMI 2.0 and for FMI 3.0 (`support::abi::fmus`): the tables are data per
 //! version, everything else is shared. The layer's own unit tests on a toy
 //! model are in `fmi2/tests/abi/`.
 //!
 //! By concept: [`tables`], [`bad_input`], [`fmu_state`], [`threads`]; the
-//! fixtures in `tests/tests/robust/` (shared with `fuzz_calls` and
+//! fixtures in `tests/tests/support/abi/` (shared with `fuzz_calls` and
 //! `interpolation`).
 
-#[path = "../robust/mod.rs"]
-mod robust;
+#[path = "../support/mod.rs"]
+mod support;
 
 mod bad_input;
 mod fmu_state;
 mod tables;
 mod threads;
 
-use robust::*;
+use support::abi::*;
 
 /// Bits of every output after each of `n` steps of `h` from step `k0`
 /// (communication points `k h` computed from the step index, so that every

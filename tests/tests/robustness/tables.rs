@@ -5,8 +5,8 @@ use fmi_master::fns2::FMI2_FUNCTIONS;
 use fmi_master::fns3::FMI3_FUNCTIONS;
 
 use super::NO_INSTANCE;
-use crate::robust::calls::Calls;
-use crate::robust::*;
+use crate::support::abi::calls::Calls;
+use crate::support::abi::*;
 
 /// Where FMI 2.0 allows each function (sections 3.2.3 and 4.2.4), written
 /// from the standard's tables, not from the layer's masks: Co-Simulation

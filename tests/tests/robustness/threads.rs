@@ -1,7 +1,7 @@
 //! Threads: many instances in threads step as a sequential run.
 
 use super::trajectory;
-use crate::robust::*;
+use crate::support::abi::*;
 
 /// The output bits after each step.
 type Trajectory = Vec<Vec<u64>>;
