@@ -1,7 +1,7 @@
 """Wall time of a trim through fmpy (heli-trim's Newton method on the FMU's
 derivatives with its exact Jacobian): the FMU loaded and initialised, and the
 Newton solve alone, best of --runs, for hover of HeliPlant and 10 m/s forward
-flight of HeliPlantHiFi. The issue's target: a trim in at most 1 s.
+flight of HeliPlantHiFi. The target: a trim in at most 1 s.
 
     .venv/bin/python benches/fmpy_trim.py [--runs 5]
 """

@@ -210,7 +210,7 @@ def main() -> None:
     if ok3:
         chosen = min(ok3, key=score)
         print("chosen: " + ", ".join(f"{n.split('.')[1]} = {v:g}" for n, v in zip(GAINS, chosen)))
-    print("\n### The paper's gains and the issue's first try (gamma_f = 1, kappa_f_z = 5)\n")
+    print("\n### The paper's gains and a first try (gamma_f = 1, kappa_f_z = 5)\n")
     print(HEAD.replace("| γ_f", "| plant | γ_f", 1).replace("| --- |", "| --- | --- |", 1))
     # the hi-fi campaign flies kappa_f_z >= 5; with gamma_f = 0.02 sigma_hat_z stays below 2 anyway
     for gains, hifi_gains in (((0.02, 2.0, 1.0, 0.02), (0.02, 5.0, 1.0, 0.02)), ((1.0, 5.0, 1.0, 0.02),) * 2):

@@ -24,8 +24,7 @@ if [ "${HELI_FMU_WINDOWS:-1}" != 0 ]; then
 else
   echo "test: HELI_FMU_WINDOWS=0: no win64 build, nothing run under Wine; its tests show as ignored/skipped (CI=true: they fail)"
 fi
-# ---- issue 23: AArch64 Linux under QEMU (begin) ----
-# The test master whose aarch64 build tests/tests/aarch64_vs_x86_64.rs flies
+# AArch64 Linux under QEMU: the test master whose aarch64 build tests/tests/aarch64_vs_x86_64.rs flies
 # under qemu-aarch64 against the x86-64 one, and the robustness suite (both
 # ABIs) on the packaged aarch64-linux binaries. The macOS binaries are built
 # and checked by build-fmu above only (no Mac here).
@@ -35,7 +34,6 @@ if [ -z "${HELI_FMU_PLATFORMS:-}" ] || [[ ",${HELI_FMU_PLATFORMS// /}," == *",aa
 else
   echo "test: HELI_FMU_PLATFORMS without aarch64-linux: nothing run under QEMU"
 fi
-# ---- issue 23: AArch64 Linux under QEMU (end) ----
 cargo test --workspace
 .venv/bin/ruff check --config runner/pyproject.toml runner tests/python benches scripts
 .venv/bin/mypy --config-file runner/pyproject.toml runner/src/heli_cosim runner/tests tests/python benches/*.py scripts/*.py

@@ -38,7 +38,7 @@ impl RigidBody {
     }
 }
 
-/// Rotor geometry and aerodynamics of Section 2.2 and (7).
+/// Rotor geometry and aerodynamics of the paper's Section 2.2 and (7).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Rotor {
     /// main-rotor hub above the c.g. [m]
@@ -348,8 +348,8 @@ mod tests {
 
     #[test]
     fn hover_tail_thrust_matches_spec_start() {
-        // docs/model.md#plant-io: T_m start 80.442 = m g, T_t start 6.921 =
-        // τ_m / l_t at hover.
+        // docs/model.md §3, Inputs and outputs: T_m start 80.442 = m g, T_t
+        // start 6.921 = τ_m / l_t at hover.
         let p = PlantParams::default();
         let t_m = p.body.m * p.body.g;
         assert!((t_m - 80.442).abs() < 1e-9);

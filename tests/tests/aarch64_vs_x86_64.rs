@@ -1,5 +1,5 @@
 //! The AArch64 Linux binaries of the packaged FMUs against the x86-64 Linux
-//! ones (issue 23), on the FMI 3.0 archives `dist/fmi3/*.fmu` (FMI 2.0 has
+//! ones, on the FMI 3.0 archives `dist/fmi3/*.fmu` (FMI 2.0 has
 //! no folder for AArch64 Linux): the test master `archive-master` built
 //! natively loads `binaries/x86_64-linux`, built for
 //! aarch64-unknown-linux-gnu and run under `qemu-aarch64 -L

@@ -1,5 +1,5 @@
-//! The win64 binaries of the packaged FMUs against their linux64 binaries
-//! (issue 15), on the FMI 2.0 archives `dist/*.fmu`: the test master
+//! The win64 binaries of the packaged FMUs against their linux64 binaries,
+//! on the FMI 2.0 archives `dist/*.fmu`: the test master
 //! `archive-master` built natively loads `binaries/linux64`, built for
 //! x86_64-pc-windows-gnu and run under Wine (scripts/wine-runner.sh)
 //! `binaries/win64`. What is flown and compared: see `cross`.

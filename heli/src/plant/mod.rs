@@ -1,6 +1,7 @@
-//! The model-scaled helicopter: 6-DOF rigid body (3)–(6) with the full
-//! nonlinear rotor force and torque of Section 2.2 and (7); what every
-//! plant is, to its step and to an FMU, in `physics`.
+//! The model-scaled helicopter of docs/model.md §3: 6-DOF rigid body
+//! (3)–(6) with the paper's full nonlinear rotor force and torque (its
+//! Section 2.2) and (7); what every plant is, to its step and to an FMU, in
+//! `physics`.
 
 pub(crate) mod physics;
 
@@ -94,7 +95,8 @@ interface_part!([T: Scalar] PlantInputs<T>);
 interface_part!([] PlantParams);
 
 impl Default for PlantInputs {
-    /// The input starts of docs/model.md#plant-io: T_m = m g, T_t = τ_m / l_t at hover.
+    /// The input starts of docs/model.md §3 (Inputs and outputs): T_m = m g,
+    /// T_t = τ_m / l_t at hover.
     fn default() -> Self {
         PlantInputs {
             t_m: 80.442,
@@ -107,8 +109,9 @@ impl Default for PlantInputs {
     }
 }
 
-/// Rotor force f and torque τ in the body frame, Section 2.2 (full nonlinear
-/// form, not the decomposition (8)–(9)), with τ_m, τ_t from (7).
+/// Rotor force f and torque τ in the body frame, the paper's Section 2.2
+/// (full nonlinear form, not the decomposition (8)–(9)), with τ_m, τ_t from
+/// (7).
 pub fn rotor_force_torque<T: Real>(rotor: &Rotor, u: &PlantInputs<T>) -> (Vector3<T>, Vector3<T>) {
     let (t_m, t_t) = (u.t_m, u.t_t);
     let (sa, ca) = u.a_s.sin_cos();
@@ -166,7 +169,8 @@ pub fn rigid_body_derivative<T: Real>(
     }
 }
 
-/// Right-hand side of (3)–(6) with mass `mass` and the rotor terms of §2.2.
+/// Right-hand side of (3)–(6) with mass `mass` and the rotor terms of the
+/// paper's Section 2.2 (docs/model.md §3, Dynamics).
 pub fn plant_derivative<T: Real>(
     params: &PlantParams,
     mass: f64,

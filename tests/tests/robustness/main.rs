@@ -1,4 +1,4 @@
-//! Hardening of the C ABIs of both real FMUs (issue 5), through their
+//! Hardening of the C ABIs of both real FMUs, through their
 //! binaries exactly as a master calls them (on Linux `target/release`, on
 //! Windows the DLLs of the packaged archives, see `support::abi::so_path`):
 //! the state tables, bad input, FMU state, reset and threads. One suite,

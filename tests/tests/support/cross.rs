@@ -15,7 +15,7 @@ use std::process::Command;
 
 use tests::trajectory::{compare, Trajectory};
 
-/// The agreement the issues ask for, relative to each column's peak.
+/// The agreement two platforms must reach, relative to each column's peak.
 pub const TOLERANCE: f64 = 1e-9;
 /// Agreement is required up to the mass drop; the run goes on to 60 s.
 pub const UNTIL: f64 = 30.0;
