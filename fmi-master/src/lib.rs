@@ -1,9 +1,9 @@
 //! Loading and driving FMU binaries through their C ABI, as a master does,
 //! one concept a module, each importing only those listed before it:
 //! the library loader and its symbol types ([`library`], on `libloading`),
-//! the codes both versions share ([`codes`]), each version's function table
-//! ([`fns2`], [`fns3`]), the instances' recording logger ([`recorder`]), the one reader of our
-//! modelDescription.xml ([`model_description`]), an FMU binary and its
+//! the two versions ([`version`]) and the codes they share ([`codes`]),
+//! each version's function table ([`fns2`], [`fns3`]), the instances'
+//! recording logger ([`recorder`]), the one reader of our modelDescription.xml ([`model_description`]), an FMU binary and its
 //! instances over either table as safe calls that can also pass what a
 //! careless master passes ([`raw`]; its Model Exchange calls in
 //! `model_exchange`), a packaged `.fmu` unpacked
@@ -28,6 +28,7 @@ mod model_exchange;
 pub mod raw;
 pub mod recorder;
 pub mod testkit;
+pub mod version;
 
 /// The FMI 2.0 C types.
 pub use fmi_sys::fmi2 as sys2;

@@ -32,36 +32,10 @@ use crate::fns3::Fns3;
 use crate::library::{lossy, Library};
 use crate::model_description::{self, Instantiation, Variable};
 use crate::recorder::{callbacks, record3, Callbacks, Recorder};
+pub use crate::version::Version;
 use crate::{sys2, sys3};
 
 type C = Component;
-
-/// The FMI version of an ABI.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Version {
-    Fmi2,
-    Fmi3,
-}
-
-impl Version {
-    pub const ALL: [Version; 2] = [Version::Fmi2, Version::Fmi3];
-
-    /// The prefix of the version's function names.
-    pub fn prefix(self) -> &'static str {
-        match self {
-            Version::Fmi2 => "fmi2",
-            Version::Fmi3 => "fmi3",
-        }
-    }
-
-    /// The version as the standard writes it (`fmiVersion`).
-    pub fn number(self) -> &'static str {
-        match self {
-            Version::Fmi2 => "2.0",
-            Version::Fmi3 => "3.0",
-        }
-    }
-}
 
 /// The functions of one ABI of a binary (every FMU here exports both).
 /// One per loaded FMU, matched by reference: the size difference of the
