@@ -19,7 +19,7 @@ use heli::hifi::{
 use heli::plant::{PlantState, PLANT_COORDINATES};
 use heli::{HeliError, Real};
 use nalgebra::{Vector2, Vector3};
-use plant_interface::{attitude, inputs, outputs, parameters, Extras};
+use plant_interface::Extras;
 use serde::{Deserialize, Serialize};
 
 plant_interface::state_derivatives! {
@@ -96,18 +96,10 @@ fmi_core::variables! {
 }
 
 /// How many leading rows are HeliPlant's: its whole interface, unchanged.
-pub const HELI_PLANT_ROWS: usize = parameters::ROWS.len()
-    + inputs::ROWS.len()
-    + outputs::ROWS.len()
-    + attitude::ROWS.len()
-    + derivatives::ROWS.len();
+pub const HELI_PLANT_ROWS: usize = plant_interface::INTERFACE_ROWS + derivatives::ROWS.len();
 
 /// The table: HeliPlant's rows, then the hi-fi rows.
-pub const VARIABLES: &[Variable] = &fmi_core::table![
-    parameters::ROWS,
-    inputs::ROWS,
-    outputs::ROWS,
-    attitude::ROWS,
+pub const VARIABLES: &[Variable] = &plant_interface::table![
     derivatives::ROWS,
     effects::ROWS,
     sensors::ROWS,

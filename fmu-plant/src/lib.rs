@@ -6,22 +6,15 @@
 
 use fmi_core::Variable;
 use heli::plant::{Plant, PLANT_COORDINATES};
-use plant_interface::{attitude, inputs, outputs, parameters, NoExtras};
+use plant_interface::NoExtras;
 
 plant_interface::state_derivatives! {
     v: &["q", "rotor", "force"],
     omega: &["omega", "rotor", "torque"],
 }
 
-/// The table: parameters, inputs, outputs, the attitude quaternion, then the
-/// derivatives.
-pub const VARIABLES: &[Variable] = &fmi_core::table![
-    parameters::ROWS,
-    inputs::ROWS,
-    outputs::ROWS,
-    attitude::ROWS,
-    derivatives::ROWS,
-];
+/// The table: the plant interface's rows, then the derivatives.
+pub const VARIABLES: &[Variable] = &plant_interface::table![derivatives::ROWS];
 
 /// What the model description says the FMU is.
 const DESCRIPTION: &str = "Model-scaled helicopter (X-Cell 60): 6-DOF rigid body with the full \

@@ -127,6 +127,26 @@ fmi_core::variables! {
     }
 }
 
+/// A plant FMU's variable table: the plant interface's rows (parameters,
+/// inputs, outputs, the attitude quaternion), then the plant's own, its
+/// state derivatives first: `plant_interface::table![derivatives::ROWS, ...]`.
+#[macro_export]
+macro_rules! table {
+    ($($own:expr),+ $(,)?) => {
+        $crate::fmi_core::table![
+            $crate::parameters::ROWS,
+            $crate::inputs::ROWS,
+            $crate::outputs::ROWS,
+            $crate::attitude::ROWS,
+            $($own),+
+        ]
+    };
+}
+
+/// How many rows [`table!`] puts before the plant's own.
+pub const INTERFACE_ROWS: usize =
+    parameters::ROWS.len() + inputs::ROWS.len() + outputs::ROWS.len() + attitude::ROWS.len();
+
 /// The derivative rows of the states p, v, q, ω, in state order (the
 /// coordinates of `heli::plant::PLANT_COORDINATES`), as a module
 /// `derivatives` of the plant crate. der(p)
