@@ -4,10 +4,11 @@ either master, against the FMUs alone, in one sitting:
 - floor:        the native loop, the fmpy loop and the floor (benches/examples/
                 cosim_floor.rs: a native master that records nothing and makes
                 the same FMI calls, the FMUs alone) for the FMI 2.0 pair, inputs
-                held and input derivatives 1; the three alternate run by run.
+                held, the controller's extrapolated, and both ways (the
+                default); the three alternate run by run.
                 Medians, and the native loop over the floor.
 - intermediate: the FMI 3.0 pair at 10 ms with its inputs extrapolated inside
-                the controller's steps (the intermediate update) against the
+                both FMUs' steps (the intermediate update) against the
                 same pair held, both loops flown side by side in one process in
                 alternating slices of 250 steps (so both see the same drift of
                 the machine): the ratio of their totals, by master.
@@ -44,7 +45,14 @@ import time
 from pathlib import Path
 from typing import Any
 
-from heli_cosim.cosim import CsExperiment, CsLoop, Master, input_derivative_order, intermediate_inputs
+from heli_cosim.cosim import (
+    CsExperiment,
+    CsLoop,
+    Master,
+    input_derivative_order,
+    intermediate_inputs,
+    plant_input_derivative_order,
+)
 from heli_cosim.fmi import FmiVersion, FmuInstance, Interface
 from heli_cosim.instances import instance_pair
 from heli_cosim.setup import Setup, prepare
@@ -58,9 +66,13 @@ HOT = {
     FmiVersion.FMI2: (
         "fmi2GetReal", "fmi2SetReal", "fmi2DoStep", "fmi2GetRealOutputDerivatives", "fmi2SetRealInputDerivatives"
     ),
-    FmiVersion.FMI3: ("fmi3GetFloat64", "fmi3SetFloat64", "fmi3DoStep", "fmi3GetOutputDerivatives"),
+    FmiVersion.FMI3: (
+        "fmi3GetFloat64", "fmi3SetFloat64", "fmi3DoStep", "fmi3GetOutputDerivatives", "fmi3GetDirectionalDerivative"
+    ),
 }
 SLICE = 250  # steps
+#: (label, controller input derivatives, plant input derivatives)
+COUPLINGS = (("held", 0, 0), ("controller's inputs", 1, 0), ("both ways (the default)", 1, 1))
 LIBCOSIM = """
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
@@ -102,16 +114,23 @@ class Flight:
     with `stand_in`, on FMUs whose hot functions return at once."""
 
     def __init__(
-        self, setup: Setup, step: float, stop: float, order: int, master: Master, stand_in: ReturnsAtOnce | None = None
+        self,
+        setup: Setup,
+        step: float,
+        stop: float,
+        orders: tuple[int, int],
+        master: Master,
+        stand_in: ReturnsAtOnce | None = None,
     ):
-        self.intermediate = intermediate_inputs(setup, order, master)  # (controller's, plant's)
+        order, plant_order = orders
+        self.intermediate = intermediate_inputs(setup, order, master, plant_order)  # (controller's, plant's)
         self._pair = instance_pair(setup, Interface.CO_SIMULATION, False, self.intermediate)
         self.ctrl, self.plant = self._pair.__enter__()
         if stand_in is not None:
             stand_in.stand_in_for(self.ctrl)
             stand_in.stand_in_for(self.plant)
         self.loop = CsLoop(
-            self.ctrl, self.plant, setup, CsExperiment(0.0, stop, step, 0.01, order, master),
+            self.ctrl, self.plant, setup, CsExperiment(0.0, stop, step, 0.01, order, master, plant_order),
             intermediate=self.intermediate,
         )
 
@@ -119,9 +138,9 @@ class Flight:
         self._pair.__exit__(None, None, None)
 
 
-def loop_time(setup: Setup, step: float, stop: float, order: int, master: Master) -> tuple[float, float]:
+def loop_time(setup: Setup, step: float, stop: float, orders: tuple[int, int], master: Master) -> tuple[float, float]:
     """One run of the loop on a fresh pair: (wall time of the stepping, final p_z)."""
-    f = Flight(setup, step, stop, order, master)
+    f = Flight(setup, step, stop, orders, master)
     try:
         t0 = time.perf_counter()
         f.loop.run(f.loop.grid.n_steps)
@@ -136,8 +155,8 @@ def floor(*args: object) -> list[str]:
     return subprocess.run([str(FLOOR), *map(str, args)], check=True, capture_output=True, text=True).stdout.split()
 
 
-def floor_time(step: float, stop: float, order: int) -> tuple[float, float]:
-    out = floor("--version", 2, "--step", step, "--stop", stop, "--order", order)
+def floor_time(step: float, stop: float, orders: tuple[int, int]) -> tuple[float, float]:
+    out = floor("--version", 2, "--step", step, "--stop", stop, "--order", orders[0], "--plant-order", orders[1])
     return float(out[1]) / 1e3, float(out[3])
 
 
@@ -153,22 +172,22 @@ def bench_floor(runs: int, stop: float) -> None:
           f"(median of {runs}, alternating; ms)\n")
     print("| inputs | native loop | fmpy loop | floor: the FMUs alone, same calls | native / floor | fmpy / floor |")
     print("| --- | --- | --- | --- | --- | --- |")
-    for order in (0, 1):
+    for label, *orders in COUPLINGS:
+        both = (orders[0], orders[1])
         times: dict[str, list[float]] = {"native": [], "fmpy": [], "floor": []}
         finals: set[float] = set()
         for _ in range(runs):
             for key in times:
                 if key == "floor":
-                    wall, p_z = floor_time(0.001, stop, order)
+                    wall, p_z = floor_time(0.001, stop, both)
                 else:
-                    wall, p_z = loop_time(setup, 0.001, stop, order, Master(key))
+                    wall, p_z = loop_time(setup, 0.001, stop, both, Master(key))
                 times[key].append(wall)
                 finals.add(round(p_z, 6))
-        label = "held" if order == 0 else "input derivatives 1"
         n, f, fl = (median(times[k]) for k in ("native", "fmpy", "floor"))
         print(f"| {label} | {spread(times['native'])} | {spread(times['fmpy'])} | {spread(times['floor'])} "
               f"| **{n / fl:.2f}** | {f / fl:.2f} |")
-        assert len(finals) == 1, f"the three loops end apart: p_z {sorted(finals)}"
+        assert len(finals) == 1, f"{label}: the three loops end apart: p_z {sorted(finals)}"
     print()
 
 
@@ -191,15 +210,17 @@ def bench_intermediate(runs: int, stop: float) -> None:
     build_floor()
     setup = prepare(*FMI3)
     order = input_derivative_order(setup)
-    print(f"## FMI 3.0 pair at 10 ms, {stop:g} s: the intermediate update (input extrapolation {order}) against the "
-          f"inputs held, interleaved in slices of {SLICE} steps ({runs} runs; ms per run)\n")
+    plant_order = plant_input_derivative_order(setup, controller_order=order)
+    print(f"## FMI 3.0 pair at 10 ms, {stop:g} s: the intermediate update (input extrapolation {order} to the "
+          f"controller, {plant_order} to the plant) against the inputs held, interleaved in slices of {SLICE} steps "
+          f"({runs} runs; ms per run)\n")
     print("| master | intermediate update | held | ratio of totals | slice pairs: median (quartiles) |")
     print("| --- | --- | --- | --- | --- |")
     for master in Master:
         totals: list[list[float]] = [[], []]
         ratios: list[float] = []
         for _ in range(runs):
-            flights = [Flight(setup, 0.01, stop, o, master) for o in (order, 0)]
+            flights = [Flight(setup, 0.01, stop, o, master) for o in ((order, plant_order), (0, 0))]
             try:
                 t, r = interleaved(flights)
             finally:
@@ -213,7 +234,7 @@ def bench_intermediate(runs: int, stop: float) -> None:
               f"| **{sum(totals[0]) / sum(totals[1]):.2f}** | {median(ratios):.2f} ({q[0]:.2f}–{q[2]:.2f}) |")
     # the FMUs alone: every callback answered with the inputs of the communication point (the same sets)
     pairs = [floor("--version", 3, "--step", 0.01, "--stop", stop, "--every", 1, "--order", order,
-                   "--against-order", 0) for _ in range(runs)]
+                   "--plant-order", plant_order, "--against-order", 0) for _ in range(runs)]
     alone = [[float(p[1]) / 1e3 for p in pairs], [float(p[5]) / 1e3 for p in pairs]]
     print(f"| floor: the FMUs alone, the same calls (the callbacks set the inputs held) | {spread(alone[0])} "
           f"| {spread(alone[1])} | **{sum(alone[0]) / sum(alone[1]):.2f}** | |")
@@ -306,10 +327,11 @@ def bench_share(runs: int, stop: float) -> None:
     print("| --- | --- | --- | --- | --- | --- | --- |")
     steps = round(stop / 0.001)
     for master in Master:
-        for order in (0, 1):
+        for label, *orders in COUPLINGS:
             real_total = null_total = 0.0
             for _ in range(runs):
-                flights = [Flight(setup, 0.001, stop, order, master, stand_in) for stand_in in (None, null)]
+                both = (orders[0], orders[1])
+                flights = [Flight(setup, 0.001, stop, both, master, stand_in) for stand_in in (None, null)]
                 try:
                     (real, stand_in), _ = interleaved(flights)
                 finally:
@@ -318,7 +340,6 @@ def bench_share(runs: int, stop: float) -> None:
                 real_total, null_total = real_total + real, null_total + stand_in
             per = 1e6 / (steps * runs)
             inside = real_total - null_total
-            label = "held" if order == 0 else "input derivatives 1"
             print(f"| {master.value} | {label} | {real_total * per:.2f} | {null_total * per:.2f} | {inside * per:.2f} "
                   f"| {100 * inside / real_total:.1f} % | {real_total / inside:.2f} |")
     print()

@@ -8,22 +8,32 @@
 //! derivatives (FMI 2.0), or (FMI 3.0, `--order 1`) read, and the
 //! controller's intermediate-update callbacks answered by setting its inputs
 //! to their values at the communication point (the same set calls, without
-//! the extrapolation); then doStep of the controller and of the plant. The
-//! initialisation is the loop's too (one exchange in initialization mode).
+//! the extrapolation); with `--plant-order 1` the same the other way: the
+//! controller's output derivatives of the actuators read and set as the
+//! plant's input derivatives (FMI 2.0), or (FMI 3.0) read and the plant's
+//! callbacks answered by setting its inputs held; where the controller was
+//! not told its inputs' rates (FMI 3.0, or `--order 0`), with its
+//! feedthrough along the measurement's rates added as heli-cosim adds it
+//! (the plant's output derivatives read again, the controller's
+//! directional derivative); then doStep of the controller and of the plant.
+//! The initialisation is the loop's too (one exchange in initialization
+//! mode).
 //!
 //! `benches/cosim_loop.py` runs it beside heli-cosim's loop in one sitting:
 //!
 //! ```sh
 //! cargo build --release -p benches --example cosim_floor
-//! target/release/examples/cosim_floor [--version 2|3] [--step 0.001] [--stop 60] [--order 0|1] [--every 10] \\
-//!     [--runs 1] [--against-order 0|1]
+//! target/release/examples/cosim_floor [--version 2|3] [--step 0.001] [--stop 60] [--order 0|1] \\
+//!     [--plant-order 0|1] [--every 10] [--runs 1] [--against-order 0|1]
 //! ```
 //!
 //! Prints one line per run: `floor_ms <wall time of the stepping> p_z <final p_z>`.
 //! With `--against-order 0|1`, a second loop of that order flies beside the
 //! first in alternating slices of 250 steps (both see the same drift of the
-//! machine), and the line adds `against_ms <its wall time>`.
+//! machine), and the line adds `against_ms <its wall time>`; it holds the
+//! plant's inputs when it holds the controller's.
 
+use std::ffi::CStr;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -143,26 +153,37 @@ struct Floor<'a> {
     intermediate: bool,
     orders: Vec<i32>,
     rates: Vec<f64>,
+    plant_order: usize,
+    plant_intermediate: bool,
+    /// whether heli-cosim adds the controller's feedthrough: where the
+    /// controller was not told its inputs' rates (FMI 3.0, or order 0)
+    adds_feedthrough: bool,
+    actuator_orders: Vec<i32>,
+    actuator_rates: Vec<f64>,
+    feedthrough: Vec<f64>,
     k: u64,
 }
 
 impl<'a> Floor<'a> {
-    fn new(setup: &'a Setup, order: usize) -> Floor<'a> {
+    fn new(setup: &'a Setup, order: usize, plant_order: usize) -> Floor<'a> {
         let [c_out, c_in, p_out, p_in] = &setup.names;
         let (ctl_fmu, plant_fmu) = (&setup.ctl_fmu, &setup.plant_fmu);
-        let intermediate = order == 1 && ctl_fmu.version_of_abi() == Version::Fmi3;
+        let fmi3 = ctl_fmu.version_of_abi() == Version::Fmi3;
+        let (intermediate, plant_intermediate) = (order == 1 && fmi3, plant_order == 1 && fmi3);
         let mut to_ctl = Link::new(plant_fmu, p_out, ctl_fmu, c_in);
         let mut to_plant = Link::new(ctl_fmu, c_out, plant_fmu, p_in);
-        let required = to_ctl.inputs.clone();
-        let ctl = if intermediate {
-            let rec = Arc::new(Recorder::default());
-            ctl_fmu
-                .instantiate_intermediate(c"controller", Some(&required), required.len(), &rec)
-                .expect("the controller instantiates")
-        } else {
-            ctl_fmu.instantiate("controller", CS)
-        };
-        let plant = plant_fmu.instantiate("plant", CS);
+        let instantiate =
+            |fmu: &'a RawFmu, name: &'static CStr, extrapolated: bool, required: &[u32]| {
+                if extrapolated {
+                    let rec = Arc::new(Recorder::default());
+                    fmu.instantiate_intermediate(name, Some(required), required.len(), &rec)
+                        .expect("the FMU instantiates")
+                } else {
+                    fmu.instantiate(name.to_str().expect("ASCII"), CS)
+                }
+            };
+        let ctl = instantiate(ctl_fmu, c"controller", intermediate, &to_ctl.inputs);
+        let plant = instantiate(plant_fmu, c"plant", plant_intermediate, &to_plant.inputs);
         for inst in [&ctl, &plant] {
             let stop = setup.n as f64 * setup.step;
             ok(inst.setup_experiment(None, 0.0, Some(stop)), "setup");
@@ -175,7 +196,7 @@ impl<'a> Floor<'a> {
         to_plant.exchange(&ctl, &plant);
         ok(ctl.exit_initialization_mode(), "exit initialization mode");
         ok(plant.exit_initialization_mode(), "exit initialization mode");
-        let n = to_ctl.connected.len();
+        let (n, n_actuators) = (to_ctl.connected.len(), to_plant.connected.len());
         Floor {
             setup,
             ctl,
@@ -186,6 +207,12 @@ impl<'a> Floor<'a> {
             intermediate,
             orders: vec![1; n],
             rates: vec![0.0; n],
+            plant_order,
+            plant_intermediate,
+            adds_feedthrough: plant_order == 1 && (fmi3 || order == 0),
+            actuator_orders: vec![1; n_actuators],
+            actuator_rates: vec![0.0; n_actuators],
+            feedthrough: vec![0.0; n_actuators],
             k: 0,
         }
     }
@@ -220,20 +247,44 @@ impl<'a> Floor<'a> {
                     );
                 }
             }
-            let h = (k + 1) as f64 * step - t;
-            if self.intermediate {
-                let (required, held) = (&self.to_ctl.inputs, &self.to_ctl.values);
-                let mut answer = |update: IntermediateUpdate, inst: &RawInstance<'_>| {
-                    if update.set_requested {
-                        let set = inst.set_real_raw(Some(required), required.len(), Some(held));
-                        ok(set, "intermediate set");
+            if self.plant_order == 1 {
+                let actuators = &self.to_plant.connected;
+                let rates = &mut self.actuator_rates;
+                ok(
+                    ctl.get_output_derivatives(actuators, &self.actuator_orders, rates),
+                    "derivatives",
+                );
+                if self.adds_feedthrough {
+                    let measured = &self.to_ctl.connected;
+                    ok(
+                        plant.get_output_derivatives(measured, &self.orders, &mut self.rates),
+                        "derivatives",
+                    );
+                    let inputs = &self.to_ctl.inputs;
+                    let dd = ctl.get_directional_derivative(
+                        Some(actuators),
+                        actuators.len(),
+                        Some(inputs),
+                        inputs.len(),
+                        Some(&self.rates),
+                        Some(&mut self.feedthrough),
+                    );
+                    ok(dd, "directional derivative");
+                    for (r, d) in rates.iter_mut().zip(&self.feedthrough) {
+                        *r += d;
                     }
-                };
-                ok(ctl.do_step_intermediate(t, h, &mut answer), "doStep");
-            } else {
-                ok(ctl.do_step(t, h), "doStep");
+                }
+                if !self.plant_intermediate {
+                    let inputs = &self.to_plant.inputs;
+                    ok(
+                        plant.set_input_derivatives(inputs, &self.actuator_orders, rates),
+                        "derivatives",
+                    );
+                }
             }
-            ok(plant.do_step(t, h), "doStep");
+            let h = (k + 1) as f64 * step - t;
+            step_one(ctl, t, h, self.intermediate, &self.to_ctl);
+            step_one(plant, t, h, self.plant_intermediate, &self.to_plant);
         }
         self.k = end;
         start.elapsed()
@@ -250,6 +301,23 @@ impl<'a> Floor<'a> {
     }
 }
 
+/// doStep of `inst` over [t, t + h]; with `intermediate`, every callback
+/// answered by setting the inputs `link` feeds to their values at t.
+fn step_one(inst: &RawInstance<'_>, t: f64, h: f64, intermediate: bool, link: &Link) {
+    if intermediate {
+        let (required, held) = (&link.inputs, &link.values);
+        let mut answer = |update: IntermediateUpdate, inst: &RawInstance<'_>| {
+            if update.set_requested {
+                let set = inst.set_real_raw(Some(required), required.len(), Some(held));
+                ok(set, "intermediate set");
+            }
+        };
+        ok(inst.do_step_intermediate(t, h, &mut answer), "doStep");
+    } else {
+        ok(inst.do_step(t, h), "doStep");
+    }
+}
+
 const SLICE: u64 = 250;
 
 fn main() {
@@ -261,6 +329,9 @@ fn main() {
     let step: f64 = arg(&args, "--step", "0.001").parse().expect("--step");
     let stop: f64 = arg(&args, "--stop", "60").parse().expect("--stop");
     let order: usize = arg(&args, "--order", "0").parse().expect("--order");
+    let plant_order: usize = arg(&args, "--plant-order", "0")
+        .parse()
+        .expect("--plant-order");
     let against: Option<usize> = args.iter().any(|a| a == "--against-order").then(|| {
         arg(&args, "--against-order", "0")
             .parse()
@@ -268,7 +339,10 @@ fn main() {
     });
     let every: u64 = arg(&args, "--every", "10").parse().expect("--every");
     let runs: usize = arg(&args, "--runs", "1").parse().expect("--runs");
-    assert!(order <= 1 && against.unwrap_or(0) <= 1, "orders 0 or 1");
+    assert!(
+        order <= 1 && plant_order <= 1 && against.unwrap_or(0) <= 1,
+        "orders 0 or 1"
+    );
 
     let load = |path: &std::path::Path| {
         RawFmu::load(path, version)
@@ -291,7 +365,7 @@ fn main() {
         every,
     };
     for _ in 0..runs {
-        let mut first = Floor::new(&setup, order);
+        let mut first = Floor::new(&setup, order, plant_order);
         match against {
             None => {
                 let wall = first.steps(n);
@@ -302,7 +376,7 @@ fn main() {
                 );
             }
             Some(other) => {
-                let mut second = Floor::new(&setup, other);
+                let mut second = Floor::new(&setup, other, plant_order.min(other));
                 let (mut a, mut b) = (Duration::ZERO, Duration::ZERO);
                 for i in 0.. {
                     if first.k >= n {
