@@ -18,6 +18,7 @@ use std::ptr;
 
 use crate::guard::{c_str, call, null_arg, out, panic_message, slice, slice_mut, Handle};
 use crate::hash;
+pub use crate::instance::Derivative;
 use crate::instance::Instance;
 use crate::intermediate::{self, IntermediateLink, IntermediateUpdate};
 use crate::logging::{Category, LogSink, Logger};
@@ -476,16 +477,6 @@ pub struct DerivativeRequest {
     pub names: [&'static str; 4],
 }
 
-/// Which derivative a [`DerivativeRequest`] asks for.
-#[derive(Clone, Copy, PartialEq, Eq)]
-pub enum Derivative {
-    /// The Jacobian times the seed: one seed per known, one result per unknown.
-    Directional,
-    /// The transposed Jacobian times the seed: one seed per unknown, one
-    /// result per known.
-    Adjoint,
-}
-
 /// The directional or adjoint derivative of the unknowns over the knowns.
 pub unsafe fn get_derivative<M: Model>(
     c: Handle,
@@ -522,14 +513,7 @@ pub unsafe fn get_derivative<M: Model>(
         let Some(sensitivity) = (unsafe { slice_mut(r.sensitivity, n_sensitivity) }) else {
             return null_arg(inst, f, sensitivity_arg);
         };
-        match which {
-            Derivative::Directional => {
-                inst.get_directional_derivative(f, unknowns, knowns, seed, sensitivity)
-            }
-            Derivative::Adjoint => {
-                inst.get_adjoint_derivative(f, unknowns, knowns, seed, sensitivity)
-            }
-        }
+        inst.get_derivative(f, which, unknowns, knowns, seed, sensitivity)
     };
     // SAFETY: forwarded module contract.
     unsafe { call::<M>(c, Allowed::both(f, mask::GET), body) }

@@ -9,6 +9,8 @@ mod fmu_state;
 mod model_exchange;
 mod values;
 
+pub use values::Derivative;
+
 use std::fmt;
 
 use crate::intermediate::IntermediateLink;

@@ -10,6 +10,16 @@ use crate::variable::{Causality, ValueReference, VarType, Variable};
 
 use super::Instance;
 
+/// Which derivative a request asks for.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum Derivative {
+    /// The Jacobian times the seed: one seed per known, one result per unknown.
+    Directional,
+    /// The transposed Jacobian times the seed: one seed per unknown, one
+    /// result per known.
+    Adjoint,
+}
+
 impl<M: Model> Instance<M> {
     /// The table row of `vr` if it has type `ty`, else log and `Err(ERROR)`.
     #[inline]
@@ -244,10 +254,13 @@ impl<M: Model> Instance<M> {
 
     /// The directional derivative of `unknowns` (outputs, state
     /// derivatives) along `seed` over `knowns` (inputs, continuous states;
-    /// in Co-Simulation, whose states are the FMU's own, inputs only).
-    pub fn get_directional_derivative(
+    /// in Co-Simulation, whose states are the FMU's own, inputs only), or
+    /// the adjoint derivative `out[j] = Σ_i seed[i] ∂unknowns[i]/∂knowns[j]`
+    /// (the transposed Jacobian times `seed`, one seed per unknown).
+    pub fn get_derivative(
         &mut self,
         f: &str,
+        which: Derivative,
         unknowns: &[ValueReference],
         knowns: &[ValueReference],
         seed: &[f64],
@@ -260,32 +273,18 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.check_jacobian_request(f, unknowns, knowns, seed) {
             return s;
         }
-        let result = self
-            .model
-            .directional_derivative(unknowns, knowns, seed, out);
-        self.derivative_result(f, result, out, "unknown")
-    }
-
-    /// The adjoint derivative: `out[j] = Σ_i seed[i] ∂unknowns[i]/∂knowns[j]`
-    /// (the transposed Jacobian times `seed`, one seed per unknown), with
-    /// the same unknowns and knowns as [`Instance::get_directional_derivative`].
-    pub fn get_adjoint_derivative(
-        &mut self,
-        f: &str,
-        unknowns: &[ValueReference],
-        knowns: &[ValueReference],
-        seed: &[f64],
-        out: &mut [f64],
-    ) -> Status {
-        if unknowns.is_empty() || knowns.is_empty() {
-            out.fill(0.0);
-            return OK;
-        }
-        if let Err(s) = self.check_jacobian_request(f, unknowns, knowns, seed) {
-            return s;
-        }
-        let result = self.model.adjoint_derivative(unknowns, knowns, seed, out);
-        self.derivative_result(f, result, out, "known")
+        let (result, per) = match which {
+            Derivative::Directional => (
+                self.model
+                    .directional_derivative(unknowns, knowns, seed, out),
+                "unknown",
+            ),
+            Derivative::Adjoint => (
+                self.model.adjoint_derivative(unknowns, knowns, seed, out),
+                "known",
+            ),
+        };
+        self.derivative_result(f, result, out, per)
     }
 
     /// Whether a derivative request may be answered: the model provides
