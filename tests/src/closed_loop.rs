@@ -217,12 +217,12 @@ pub fn grid(start: f64, h: f64, k: u64) -> f64 {
 
 /// Both instances of a running Co-Simulation closed loop.
 pub struct CoSimulation<'a> {
-    controller: RawInstance<'a>,
-    plant: RawInstance<'a>,
-    coupling: Coupling,
+    pub(crate) controller: RawInstance<'a>,
+    pub(crate) plant: RawInstance<'a>,
+    pub(crate) coupling: Coupling,
     columns: Vec<String>,
-    start: f64,
-    h: f64,
+    pub(crate) start: f64,
+    pub(crate) h: f64,
     /// The next communication point's index.
     pub k: u64,
 }

@@ -12,7 +12,7 @@
 use fmi_master::raw::{RawInstance, RawState};
 use nalgebra::{DMatrix, DVector};
 
-use crate::closed_loop::{check, columns, grid, initialise, Coupling, Pair};
+use crate::closed_loop::{check, grid, CoSimulation, Pair};
 use crate::trajectory::Trajectory;
 
 /// Iterations a step may take before the run fails.
@@ -36,13 +36,8 @@ pub struct Iterations {
 
 /// Both instances, coupled by Newton's method.
 pub struct Newton<'a> {
-    controller: RawInstance<'a>,
-    plant: RawInstance<'a>,
-    coupling: Coupling,
-    columns: Vec<String>,
-    start: f64,
-    h: f64,
-    k: u64,
+    /// The instances, their coupling and the grid.
+    cs: CoSimulation<'a>,
     saved: [RawState; 2],
     pub iterations: Iterations,
 }
@@ -50,20 +45,8 @@ pub struct Newton<'a> {
 impl<'a> Newton<'a> {
     /// Both instantiated (Co-Simulation) and initialised for [start, stop].
     pub fn new(pair: &'a Pair, start: f64, stop: f64, h: f64) -> Result<Self, String> {
-        let c = pair
-            .controller
-            .instantiate("controller", fmi_master::raw::CS);
-        let p = pair.plant.instantiate("plant", fmi_master::raw::CS);
-        let mut coupling = Coupling::new(pair)?;
-        initialise(&c, &p, &mut coupling, start, stop)?;
         Ok(Newton {
-            controller: c,
-            plant: p,
-            coupling,
-            columns: columns(pair),
-            start,
-            h,
-            k: 0,
+            cs: CoSimulation::new(pair, start, stop, h)?,
             saved: [RawState::null(), RawState::null()],
             iterations: Iterations::default(),
         })
@@ -71,32 +54,45 @@ impl<'a> Newton<'a> {
 
     /// An empty trajectory of this loop's columns.
     pub fn trajectory(&self) -> Trajectory {
-        Trajectory::new(self.columns.clone())
+        self.cs.trajectory()
     }
 
     /// Fly to the communication point `k_end`, recording every point (the
     /// outputs at t after the exchange at t) and the last.
     pub fn run(&mut self, k_end: u64, record: &mut Trajectory) -> Result<(), String> {
-        while self.k < k_end {
-            let t = grid(self.start, self.h, self.k);
-            let h = grid(self.start, self.h, self.k + 1) - t;
-            self.coupling.exchange(&self.controller, &self.plant)?;
-            record.push(self.coupling.row(t));
+        while self.cs.k < k_end {
+            let t = grid(self.cs.start, self.cs.h, self.cs.k);
+            let h = grid(self.cs.start, self.cs.h, self.cs.k + 1) - t;
+            self.cs
+                .coupling
+                .exchange(&self.cs.controller, &self.cs.plant)?;
+            record.push(self.cs.coupling.row(t));
             self.step(t, h)
                 .map_err(|e| format!("the Newton step from t = {t} s: {e}"))?;
-            self.k += 1;
+            self.cs.k += 1;
         }
-        self.coupling.exchange(&self.controller, &self.plant)?;
-        record.push(self.coupling.row(grid(self.start, self.h, self.k)));
+        self.cs
+            .coupling
+            .exchange(&self.cs.controller, &self.cs.plant)?;
+        record.push(
+            self.cs
+                .coupling
+                .row(grid(self.cs.start, self.cs.h, self.cs.k)),
+        );
         Ok(())
     }
 
     /// The coupling over [t, t + h], starting from the exchange at t.
     fn step(&mut self, t: f64, h: f64) -> Result<(), String> {
-        let (nc, np) = (self.coupling.uc.len(), self.coupling.up.len());
+        let (nc, np) = (self.cs.coupling.uc.len(), self.cs.coupling.up.len());
         let mut z = DVector::from_iterator(
             nc + np,
-            self.coupling.uc.iter().chain(&self.coupling.up).copied(),
+            self.cs
+                .coupling
+                .uc
+                .iter()
+                .chain(&self.cs.coupling.up)
+                .copied(),
         );
         for (inst, slot, name) in self.instances_and_states() {
             check(
@@ -145,8 +141,8 @@ impl<'a> Newton<'a> {
     fn instances_and_states(&mut self) -> [(&RawInstance<'a>, &mut RawState, &'static str); 2] {
         let [sc, sp] = &mut self.saved;
         [
-            (&self.controller, sc, "controller"),
-            (&self.plant, sp, "plant"),
+            (&self.cs.controller, sc, "controller"),
+            (&self.cs.plant, sp, "plant"),
         ]
     }
 
@@ -154,8 +150,8 @@ impl<'a> Newton<'a> {
     fn restore(&self, controller: bool, plant: bool) -> Result<(), String> {
         let [sc, sp] = &self.saved;
         for (on, inst, state, name) in [
-            (controller, &self.controller, sc, "controller"),
-            (plant, &self.plant, sp, "plant"),
+            (controller, &self.cs.controller, sc, "controller"),
+            (plant, &self.cs.plant, sp, "plant"),
         ] {
             if on {
                 check(
@@ -180,10 +176,10 @@ impl<'a> Newton<'a> {
         controller: bool,
         plant: bool,
     ) -> Result<DVector<f64>, String> {
-        let cp = &mut self.coupling;
+        let cp = &mut self.cs.coupling;
         let (nc, np) = (cp.uc.len(), cp.up.len());
         let mut y = DVector::zeros(nc + np);
-        let (c, p) = (&self.controller, &self.plant);
+        let (c, p) = (&self.cs.controller, &self.cs.plant);
         if controller {
             cp.uc.copy_from_slice(z.rows(0, nc).as_slice());
             check(
@@ -227,7 +223,7 @@ impl<'a> Newton<'a> {
         z: &DVector<f64>,
         y: &DVector<f64>,
     ) -> Result<DMatrix<f64>, String> {
-        let (nc, n) = (self.coupling.uc.len(), z.len());
+        let (nc, n) = (self.cs.coupling.uc.len(), z.len());
         let mut jacobian = DMatrix::identity(n, n);
         for i in 0..n {
             let on_controller = i < nc;
