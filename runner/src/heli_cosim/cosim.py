@@ -99,29 +99,36 @@ class TimeGrid:
 MAX_INPUT_DERIVATIVES = 2
 
 
-def input_derivative_order(setup: Setup, requested: int | None = None, option: str = "order") -> int:
-    """The order of the inputs' extrapolation a Co-Simulation run hands over:
-    `requested`, or with None the highest both FMUs declare (the plant's
-    maxOutputDerivativeOrder, at most 2, when the controller takes inputs
-    inside its steps: FMI 2.0 canInterpolateInputs, FMI 3.0
-    providesIntermediateUpdate; else 0). A request beyond what they declare
-    is an error naming `option` (the command adds its flag)."""
-    ctrl, plant = setup.controller, setup.plant
+def _extrapolation_order(
+    giver: Side, giver_role: str, taker: Side, taker_role: str, requested: int | None, option: str
+) -> int:
+    """The order of the extrapolation of `taker`'s inputs from `giver`'s
+    output derivatives: `requested`, or with None the highest both declare
+    (the giver's maxOutputDerivativeOrder, at most 2, when the taker takes
+    inputs inside its steps: FMI 2.0 canInterpolateInputs, FMI 3.0
+    providesIntermediateUpdate; else 0). A request out of range or beyond
+    what they declare is an error naming `option`."""
     if requested is not None and not 0 <= requested <= MAX_INPUT_DERIVATIVES:
         raise RunnerError(f"{option} {requested}: the order must be 0 to {MAX_INPUT_DERIVATIVES}")
-    fmi3 = ctrl.fmi_version is FmiVersion.FMI3
-    takes = ctrl.provides_intermediate_update if fmi3 else ctrl.can_interpolate_inputs
-    highest = min(plant.max_output_derivative_order, MAX_INPUT_DERIVATIVES if takes else 0)
-    if requested is None:
-        return highest
-    if requested > highest:
-        flag = "providesIntermediateUpdate" if fmi3 else "canInterpolateInputs"
-        raise RunnerError(
-            f"{option} {requested}: the plant FMU {plant.path} declares maxOutputDerivativeOrder="
-            f'"{plant.max_output_derivative_order}" and the controller FMU {ctrl.path} {flag}='
-            f'"{str(takes).lower()}": at most {highest}'
-        )
-    return requested
+    fmi3 = taker.fmi_version is FmiVersion.FMI3
+    takes = taker.provides_intermediate_update if fmi3 else taker.can_interpolate_inputs
+    highest = min(giver.max_output_derivative_order, MAX_INPUT_DERIVATIVES if takes else 0)
+    if requested is None or requested <= highest:
+        return highest if requested is None else requested
+    flag = "providesIntermediateUpdate" if fmi3 else "canInterpolateInputs"
+    raise RunnerError(
+        f"{option} {requested}: the {giver_role} FMU {giver.path} declares maxOutputDerivativeOrder="
+        f'"{giver.max_output_derivative_order}" and the {taker_role} FMU {taker.path} {flag}='
+        f'"{str(takes).lower()}": at most {highest}'
+    )
+
+
+def input_derivative_order(setup: Setup, requested: int | None = None, option: str = "order") -> int:
+    """The order of the controller inputs' extrapolation a Co-Simulation run
+    hands over (the plant's output derivatives): `requested`, or with None
+    the highest both FMUs declare; beyond it an error naming `option` (the
+    command adds its flag)."""
+    return _extrapolation_order(setup.plant, "plant", setup.controller, "controller", requested, option)
 
 
 def plant_input_derivative_order(
@@ -129,28 +136,12 @@ def plant_input_derivative_order(
 ) -> int:
     """The order of the plant inputs' extrapolation a Co-Simulation run
     hands over (the controller's output derivatives): `requested`, or with
-    None the highest both declare (the controller's maxOutputDerivativeOrder
-    when the plant takes inputs inside its steps: FMI 2.0
-    canInterpolateInputs, FMI 3.0 providesIntermediateUpdate; else 0), and
-    0 when `controller_order` is 0: a run that holds the controller's inputs
-    holds both sides unless asked (the loop heli-sim flies). A request
-    beyond what both declare is an error naming `option`."""
-    ctrl, plant = setup.controller, setup.plant
-    if requested is not None and not 0 <= requested <= MAX_INPUT_DERIVATIVES:
-        raise RunnerError(f"{option} {requested}: the order must be 0 to {MAX_INPUT_DERIVATIVES}")
-    fmi3 = plant.fmi_version is FmiVersion.FMI3
-    takes = plant.provides_intermediate_update if fmi3 else plant.can_interpolate_inputs
-    highest = min(ctrl.max_output_derivative_order, MAX_INPUT_DERIVATIVES if takes else 0)
-    if requested is None:
-        return 0 if controller_order == 0 else highest
-    if requested > highest:
-        flag = "providesIntermediateUpdate" if fmi3 else "canInterpolateInputs"
-        raise RunnerError(
-            f"{option} {requested}: the controller FMU {ctrl.path} declares maxOutputDerivativeOrder="
-            f'"{ctrl.max_output_derivative_order}" and the plant FMU {plant.path} {flag}='
-            f'"{str(takes).lower()}": at most {highest}'
-        )
-    return requested
+    None the highest both declare, and 0 when `controller_order` is 0: a
+    run that holds the controller's inputs holds both sides unless asked
+    (the loop heli-sim flies). Beyond what both declare an error naming
+    `option`."""
+    order = _extrapolation_order(setup.controller, "controller", setup.plant, "plant", requested, option)
+    return 0 if requested is None and controller_order == 0 else order
 
 
 class Master(Enum):

@@ -78,6 +78,21 @@ class DerivativeTransfer:
     attitude: tuple[int, ...] | None = None
     feedthrough: Feedthrough | None = None
 
+    @classmethod
+    def across(
+        cls,
+        source: int,
+        target: int,
+        connections: Sequence[tuple[Variable, Variable]],
+        order: int,
+        intermediate: bool,
+        attitude: tuple[int, ...] | None = None,
+        feedthrough: Feedthrough | None = None,
+    ) -> DerivativeTransfer:
+        """The transfer over `connections` (source output, target input)."""
+        outputs, inputs = _vrs(a for a, _ in connections), _vrs(b for _, b in connections)
+        return cls(source, target, outputs, inputs, order, intermediate, attitude, feedthrough)
+
     @property
     def orders(self) -> list[int]:
         """The order of each value of a call over `outputs`, once per order."""
@@ -103,12 +118,8 @@ class CouplingPlan:
         cidx = {v.name: i for i, v in enumerate(cout)}
         pidx = {v.name: i for i, v in enumerate(pout)}
         links = (
-            Link(
-                PLANT, CONTROLLER, _vrs(pout), tuple(pidx[a.name] for a, _ in to_ctrl), _vrs(b for _, b in to_ctrl)
-            ),
-            Link(
-                CONTROLLER, PLANT, _vrs(cout), tuple(cidx[a.name] for a, _ in to_plant), _vrs(b for _, b in to_plant)
-            ),
+            Link(PLANT, CONTROLLER, _vrs(pout), tuple(pidx[a.name] for a, _ in to_ctrl), _vrs(b for _, b in to_ctrl)),
+            Link(CONTROLLER, PLANT, _vrs(cout), tuple(cidx[a.name] for a, _ in to_plant), _vrs(b for _, b in to_plant)),
         )
         transfers: list[DerivativeTransfer] = []
         fmi3_controller = setup.controller.fmi_version is FmiVersion.FMI3
@@ -117,17 +128,7 @@ class CouplingPlan:
             attitude = None
             if fmi3_controller and all(n in names for n in ATTITUDE):
                 attitude = tuple(names.index(n) for n in ATTITUDE)
-            transfers.append(
-                DerivativeTransfer(
-                    PLANT,
-                    CONTROLLER,
-                    _vrs(a for a, _ in to_ctrl),
-                    _vrs(b for _, b in to_ctrl),
-                    order,
-                    fmi3_controller,
-                    attitude,
-                )
-            )
+            transfers.append(DerivativeTransfer.across(PLANT, CONTROLLER, to_ctrl, order, fmi3_controller, attitude))
         if plant_order >= 1 and to_plant:
             # The controller's outputs move with its inputs too: its output
             # derivatives know that only from input derivatives (FMI 2.0,
@@ -136,17 +137,9 @@ class CouplingPlan:
             feedthrough = None
             if not told and to_ctrl:
                 feedthrough = Feedthrough(PLANT, _vrs(a for a, _ in to_ctrl), _vrs(b for _, b in to_ctrl))
+            fmi3_plant = setup.plant.fmi_version is FmiVersion.FMI3
             transfers.append(
-                DerivativeTransfer(
-                    CONTROLLER,
-                    PLANT,
-                    _vrs(a for a, _ in to_plant),
-                    _vrs(b for _, b in to_plant),
-                    plant_order,
-                    setup.plant.fmi_version is FmiVersion.FMI3,
-                    None,
-                    feedthrough,
-                )
+                DerivativeTransfer.across(CONTROLLER, PLANT, to_plant, plant_order, fmi3_plant, None, feedthrough)
             )
         return cls(links, tuple(transfers))
 
