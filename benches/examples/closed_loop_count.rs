@@ -14,7 +14,7 @@
 //! an FNV-1a hash of the bits of all of them: two builds that print the
 //! same hash flew the same trajectory.
 
-use benches::{controller_path, plant_path, ClosedLoop, Fmu, STEP};
+use benches::{controller_path, plant_path, ClosedLoop, Fmu, Version, STEP};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -23,8 +23,8 @@ fn main() {
         .position(|a| a == "--stop")
         .and_then(|i| args.get(i + 1))
         .map_or(60.0, |s| s.parse().expect("--stop <seconds>"));
-    let controller = Fmu::load(&controller_path());
-    let plant = Fmu::load(&plant_path());
+    let controller = Fmu::load(&controller_path(), Version::Fmi2);
+    let plant = Fmu::load(&plant_path(), Version::Fmi2);
     let mut lp = ClosedLoop::new(&controller, &plant, stop);
     let n = (stop / STEP).round() as u64;
     if args.iter().any(|a| a == "--hash") {

@@ -8,29 +8,32 @@
 //! derivatives (FMI 2.0), or (FMI 3.0, `--order 1`) read, and the
 //! controller's intermediate-update callbacks answered by setting its inputs
 //! to their values at the communication point (the same set calls, without
-//! the extrapolation); with `--plant-order 1` as well (and `--order 1`, as
-//! heli-cosim holds both sides when it holds the controller's), the
+//! the extrapolation); with `--plant-order 1` the same the other way: the
 //! controller's output derivatives of the actuators read and set as the
-//! plant's input derivatives (FMI 2.0), or (FMI 3.0) read with the
-//! controller's feedthrough along the measurement's rates (the plant's
-//! output derivatives read again, the controller's directional derivative),
-//! and the plant's callbacks answered likewise; then doStep of the
-//! controller and of the plant. The initialisation is the loop's too (one
-//! exchange in initialization mode).
+//! plant's input derivatives (FMI 2.0), or (FMI 3.0) read and the plant's
+//! callbacks answered by setting its inputs held; where the controller was
+//! not told its inputs' rates (FMI 3.0, or `--order 0`), with its
+//! feedthrough along the measurement's rates added as heli-cosim adds it
+//! (the plant's output derivatives read again, the controller's
+//! directional derivative); then doStep of the controller and of the plant.
+//! The initialisation is the loop's too (one exchange in initialization
+//! mode).
 //!
 //! `benches/cosim_loop.py` runs it beside heli-cosim's loop in one sitting:
 //!
 //! ```sh
 //! cargo build --release -p benches --example cosim_floor
-//! target/release/examples/cosim_floor [--version 2|3] [--step 0.001] [--stop 60] [--order 0|1] [--every 10] \\
-//!     [--plant-order 0|1] [--runs 1] [--against-order 0|1]
+//! target/release/examples/cosim_floor [--version 2|3] [--step 0.001] [--stop 60] [--order 0|1] \\
+//!     [--plant-order 0|1] [--every 10] [--runs 1] [--against-order 0|1]
 //! ```
 //!
 //! Prints one line per run: `floor_ms <wall time of the stepping> p_z <final p_z>`.
 //! With `--against-order 0|1`, a second loop of that order flies beside the
 //! first in alternating slices of 250 steps (both see the same drift of the
-//! machine), and the line adds `against_ms <its wall time>`.
+//! machine), and the line adds `against_ms <its wall time>`; it holds the
+//! plant's inputs when it holds the controller's.
 
+use std::ffi::CStr;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -121,18 +124,6 @@ impl Link {
     }
 }
 
-/// An intermediate-update callback that sets `link`'s inputs to the values
-/// at the communication point.
-fn answer(link: &Link) -> impl FnMut(IntermediateUpdate, &RawInstance<'_>) + '_ {
-    let (required, held) = (&link.inputs, &link.values);
-    move |update, inst| {
-        if update.set_requested {
-            let set = inst.set_real_raw(Some(required), required.len(), Some(held));
-            ok(set, "intermediate set");
-        }
-    }
-}
-
 fn arg(args: &[String], name: &str, default: &str) -> String {
     args.iter()
         .position(|a| a == name)
@@ -149,8 +140,6 @@ struct Setup {
     step: f64,
     n: u64,
     every: u64,
-    /// the plant's inputs extrapolated too (with the controller's)
-    plant_order: usize,
 }
 
 /// One pair instantiated, initialised and stepped as heli-cosim's loop steps it.
@@ -164,51 +153,37 @@ struct Floor<'a> {
     intermediate: bool,
     orders: Vec<i32>,
     rates: Vec<f64>,
-    /// the controller's rates for the plant, if extrapolated
-    plant_side: Option<PlantSide>,
+    plant_order: usize,
+    plant_intermediate: bool,
+    /// whether heli-cosim adds the controller's feedthrough: where the
+    /// controller was not told its inputs' rates (FMI 3.0, or order 0)
+    adds_feedthrough: bool,
+    actuator_orders: Vec<i32>,
+    actuator_rates: Vec<f64>,
+    feedthrough: Vec<f64>,
     k: u64,
 }
 
-/// The plant's side of the extrapolation: the controller's rates of the
-/// actuators (FMI 3.0: with its feedthrough along the measurement's rates).
-struct PlantSide {
-    ones: Vec<i32>,
-    rates: Vec<f64>,
-    seed: Vec<f64>,
-    along: Vec<f64>,
-}
-
 impl<'a> Floor<'a> {
-    fn new(setup: &'a Setup, order: usize) -> Floor<'a> {
+    fn new(setup: &'a Setup, order: usize, plant_order: usize) -> Floor<'a> {
         let [c_out, c_in, p_out, p_in] = &setup.names;
         let (ctl_fmu, plant_fmu) = (&setup.ctl_fmu, &setup.plant_fmu);
-        let intermediate = order == 1 && ctl_fmu.version_of_abi() == Version::Fmi3;
+        let fmi3 = ctl_fmu.version_of_abi() == Version::Fmi3;
+        let (intermediate, plant_intermediate) = (order == 1 && fmi3, plant_order == 1 && fmi3);
         let mut to_ctl = Link::new(plant_fmu, p_out, ctl_fmu, c_in);
         let mut to_plant = Link::new(ctl_fmu, c_out, plant_fmu, p_in);
-        let required = to_ctl.inputs.clone();
-        let ctl = if intermediate {
-            let rec = Arc::new(Recorder::default());
-            ctl_fmu
-                .instantiate_intermediate(c"controller", Some(&required), required.len(), &rec)
-                .expect("the controller instantiates")
-        } else {
-            ctl_fmu.instantiate("controller", CS)
-        };
-        let plant_side = (order == 1 && setup.plant_order == 1).then(|| PlantSide {
-            ones: vec![1; to_plant.connected.len()],
-            rates: vec![0.0; to_plant.connected.len()],
-            seed: vec![0.0; to_ctl.connected.len()],
-            along: vec![0.0; to_plant.connected.len()],
-        });
-        let plant = if plant_side.is_some() && intermediate {
-            let rec = Arc::new(Recorder::default());
-            let required = &to_plant.inputs;
-            plant_fmu
-                .instantiate_intermediate(c"plant", Some(required), required.len(), &rec)
-                .expect("the plant instantiates")
-        } else {
-            plant_fmu.instantiate("plant", CS)
-        };
+        let instantiate =
+            |fmu: &'a RawFmu, name: &'static CStr, extrapolated: bool, required: &[u32]| {
+                if extrapolated {
+                    let rec = Arc::new(Recorder::default());
+                    fmu.instantiate_intermediate(name, Some(required), required.len(), &rec)
+                        .expect("the FMU instantiates")
+                } else {
+                    fmu.instantiate(name.to_str().expect("ASCII"), CS)
+                }
+            };
+        let ctl = instantiate(ctl_fmu, c"controller", intermediate, &to_ctl.inputs);
+        let plant = instantiate(plant_fmu, c"plant", plant_intermediate, &to_plant.inputs);
         for inst in [&ctl, &plant] {
             let stop = setup.n as f64 * setup.step;
             ok(inst.setup_experiment(None, 0.0, Some(stop)), "setup");
@@ -221,7 +196,7 @@ impl<'a> Floor<'a> {
         to_plant.exchange(&ctl, &plant);
         ok(ctl.exit_initialization_mode(), "exit initialization mode");
         ok(plant.exit_initialization_mode(), "exit initialization mode");
-        let n = to_ctl.connected.len();
+        let (n, n_actuators) = (to_ctl.connected.len(), to_plant.connected.len());
         Floor {
             setup,
             ctl,
@@ -232,7 +207,12 @@ impl<'a> Floor<'a> {
             intermediate,
             orders: vec![1; n],
             rates: vec![0.0; n],
-            plant_side,
+            plant_order,
+            plant_intermediate,
+            adds_feedthrough: plant_order == 1 && (fmi3 || order == 0),
+            actuator_orders: vec![1; n_actuators],
+            actuator_rates: vec![0.0; n_actuators],
+            feedthrough: vec![0.0; n_actuators],
             k: 0,
         }
     }
@@ -267,57 +247,44 @@ impl<'a> Floor<'a> {
                     );
                 }
             }
-            if let Some(side) = &mut self.plant_side {
+            if self.plant_order == 1 {
                 let actuators = &self.to_plant.connected;
+                let rates = &mut self.actuator_rates;
                 ok(
-                    ctl.get_output_derivatives(actuators, &side.ones, &mut side.rates),
+                    ctl.get_output_derivatives(actuators, &self.actuator_orders, rates),
                     "derivatives",
                 );
-                if self.intermediate {
-                    let (measured, n) = (&self.to_ctl.connected, actuators.len());
+                if self.adds_feedthrough {
+                    let measured = &self.to_ctl.connected;
                     ok(
-                        plant.get_output_derivatives(measured, &self.orders, &mut side.seed),
+                        plant.get_output_derivatives(measured, &self.orders, &mut self.rates),
                         "derivatives",
                     );
                     let inputs = &self.to_ctl.inputs;
-                    let (seed, along) = (Some(&side.seed[..]), Some(&mut side.along[..]));
                     let dd = ctl.get_directional_derivative(
                         Some(actuators),
-                        n,
+                        actuators.len(),
                         Some(inputs),
                         inputs.len(),
-                        seed,
-                        along,
+                        Some(&self.rates),
+                        Some(&mut self.feedthrough),
                     );
                     ok(dd, "directional derivative");
-                    for (rate, d) in side.rates.iter_mut().zip(&side.along) {
-                        *rate += d;
+                    for (r, d) in rates.iter_mut().zip(&self.feedthrough) {
+                        *r += d;
                     }
-                } else {
+                }
+                if !self.plant_intermediate {
                     let inputs = &self.to_plant.inputs;
                     ok(
-                        plant.set_input_derivatives(inputs, &side.ones, &side.rates),
+                        plant.set_input_derivatives(inputs, &self.actuator_orders, rates),
                         "derivatives",
                     );
                 }
             }
             let h = (k + 1) as f64 * step - t;
-            if self.intermediate {
-                ok(
-                    ctl.do_step_intermediate(t, h, &mut answer(&self.to_ctl)),
-                    "doStep",
-                );
-            } else {
-                ok(ctl.do_step(t, h), "doStep");
-            }
-            if self.intermediate && self.plant_side.is_some() {
-                ok(
-                    plant.do_step_intermediate(t, h, &mut answer(&self.to_plant)),
-                    "doStep",
-                );
-            } else {
-                ok(plant.do_step(t, h), "doStep");
-            }
+            step_one(ctl, t, h, self.intermediate, &self.to_ctl);
+            step_one(plant, t, h, self.plant_intermediate, &self.to_plant);
         }
         self.k = end;
         start.elapsed()
@@ -334,6 +301,23 @@ impl<'a> Floor<'a> {
     }
 }
 
+/// doStep of `inst` over [t, t + h]; with `intermediate`, every callback
+/// answered by setting the inputs `link` feeds to their values at t.
+fn step_one(inst: &RawInstance<'_>, t: f64, h: f64, intermediate: bool, link: &Link) {
+    if intermediate {
+        let (required, held) = (&link.inputs, &link.values);
+        let mut answer = |update: IntermediateUpdate, inst: &RawInstance<'_>| {
+            if update.set_requested {
+                let set = inst.set_real_raw(Some(required), required.len(), Some(held));
+                ok(set, "intermediate set");
+            }
+        };
+        ok(inst.do_step_intermediate(t, h, &mut answer), "doStep");
+    } else {
+        ok(inst.do_step(t, h), "doStep");
+    }
+}
+
 const SLICE: u64 = 250;
 
 fn main() {
@@ -345,6 +329,9 @@ fn main() {
     let step: f64 = arg(&args, "--step", "0.001").parse().expect("--step");
     let stop: f64 = arg(&args, "--stop", "60").parse().expect("--stop");
     let order: usize = arg(&args, "--order", "0").parse().expect("--order");
+    let plant_order: usize = arg(&args, "--plant-order", "0")
+        .parse()
+        .expect("--plant-order");
     let against: Option<usize> = args.iter().any(|a| a == "--against-order").then(|| {
         arg(&args, "--against-order", "0")
             .parse()
@@ -352,16 +339,13 @@ fn main() {
     });
     let every: u64 = arg(&args, "--every", "10").parse().expect("--every");
     let runs: usize = arg(&args, "--runs", "1").parse().expect("--runs");
-    let plant_order: usize = arg(&args, "--plant-order", "0")
-        .parse()
-        .expect("--plant-order");
     assert!(
-        order <= 1 && against.unwrap_or(0) <= 1 && plant_order <= 1,
+        order <= 1 && plant_order <= 1 && against.unwrap_or(0) <= 1,
         "orders 0 or 1"
     );
 
     let load = |path: &std::path::Path| {
-        RawFmu::load_version(path, version)
+        RawFmu::load(path, version)
             .expect("the FMU library loads (cargo run --release -p build-fmu)")
     };
     let (ctl_fmu, plant_fmu) = (load(&controller_path()), load(&plant_path()));
@@ -379,10 +363,9 @@ fn main() {
         step,
         n,
         every,
-        plant_order,
     };
     for _ in 0..runs {
-        let mut first = Floor::new(&setup, order);
+        let mut first = Floor::new(&setup, order, plant_order);
         match against {
             None => {
                 let wall = first.steps(n);
@@ -393,7 +376,7 @@ fn main() {
                 );
             }
             Some(other) => {
-                let mut second = Floor::new(&setup, other);
+                let mut second = Floor::new(&setup, other, plant_order.min(other));
                 let (mut a, mut b) = (Duration::ZERO, Duration::ZERO);
                 for i in 0.. {
                     if first.k >= n {

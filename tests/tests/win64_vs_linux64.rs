@@ -1,5 +1,5 @@
-//! The win64 binaries of the packaged FMUs against their linux64 binaries
-//! (issue 15), on the FMI 2.0 archives `dist/*.fmu`: the test master
+//! The win64 binaries of the packaged FMUs against their linux64 binaries,
+//! on the FMI 2.0 archives `dist/*.fmu`: the test master
 //! `archive-master` built natively loads `binaries/linux64`, built for
 //! x86_64-pc-windows-gnu and run under Wine (scripts/wine-runner.sh)
 //! `binaries/win64`. What is flown and compared: see `cross`.
@@ -10,12 +10,12 @@
 //! and say so; outside CI, `HELI_FMU_WINDOWS=0` marks them ignored, the
 //! reason shown beside each in the test output (tests/build.rs).
 
-mod cross;
+mod support;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use cross::{root, target_dir, Foreign};
+use support::cross::{root, target_dir, Foreign};
 
 /// The win64 master; panics when it is not there.
 fn win64_master() -> PathBuf {

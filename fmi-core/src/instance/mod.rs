@@ -3,8 +3,13 @@
 //! ABIs live in the `fmi2` and `fmi3` crates).
 
 mod co_simulation;
+mod derivatives;
+#[allow(unsafe_code, clippy::missing_safety_doc)]
+mod fmu_state;
 mod model_exchange;
 mod values;
+
+pub use values::Derivative;
 
 use std::fmt;
 
@@ -31,7 +36,7 @@ pub const CHECKED_REFS_MAX: usize = 32;
 /// array). Masters pass the same arrays every step; when they come again,
 /// those checks are one comparison of the arrays.
 #[derive(Clone, Copy)]
-pub(crate) struct CheckedRefs {
+struct CheckedRefs {
     len: usize,
     vrs: [ValueReference; CHECKED_REFS_MAX],
     with_len: usize,
@@ -41,7 +46,7 @@ pub(crate) struct CheckedRefs {
 }
 
 /// An element of a request's second array: a value reference or an order.
-pub(crate) trait Key: Copy {
+trait Key: Copy {
     fn key(self) -> u32;
 }
 
@@ -75,7 +80,7 @@ impl CheckedRefs {
 
     /// Whether `vrs` and `with` are the arrays remembered.
     #[inline]
-    pub(crate) fn holds_with<K: Key>(&self, vrs: &[ValueReference], with: &[K]) -> bool {
+    fn holds_with<K: Key>(&self, vrs: &[ValueReference], with: &[K]) -> bool {
         // Without early exit (a few dozen elements): compiles to vector
         // compares instead of a call to memcmp.
         !vrs.is_empty()
@@ -95,12 +100,7 @@ impl CheckedRefs {
         self.remember_with::<u32>(vrs, &[], settable_in);
     }
 
-    pub(crate) fn remember_with<K: Key>(
-        &mut self,
-        vrs: &[ValueReference],
-        with: &[K],
-        settable_in: u8,
-    ) {
+    fn remember_with<K: Key>(&mut self, vrs: &[ValueReference], with: &[K], settable_in: u8) {
         if vrs.len() <= CHECKED_REFS_MAX && with.len() <= CHECKED_REFS_MAX {
             self.vrs[..vrs.len()].copy_from_slice(vrs);
             self.len = vrs.len();
@@ -131,8 +131,8 @@ pub struct Instance<M: Model> {
     checked_set_real: CheckedRefs,
     /// The last output-derivative request (value references, orders) found
     /// valid, and the last input-derivative one.
-    pub(crate) checked_output_derivatives: CheckedRefs,
-    pub(crate) checked_input_derivatives: CheckedRefs,
+    checked_output_derivatives: CheckedRefs,
+    checked_input_derivatives: CheckedRefs,
     /// The last directional-derivative request (unknowns, knowns) found
     /// valid.
     checked_jacobian: CheckedRefs,

@@ -17,6 +17,7 @@ from .connections import load_side
 from .coupling import RealIO
 from .errors import RunnerError
 from .fmi import FmiVersion, Interface, Variable
+from .fmu_log import problems_during
 from .instances import Instance
 from .modelexchange import MAX_EVENT_ITERATIONS, States
 from .parameters import Assignment, apply_assignments, convert_value
@@ -41,6 +42,8 @@ class OperatingPoint:
     def __init__(self, path: str, role: str, parameters: Mapping[str, float] | None = None):
         side = load_side(path, role)
         md = side.md
+        #: its model description and archive, as the runner reads them
+        self.side = side
         self.role, self.path = role, path
         self.what = f"{role} FMU {path}"
         self.variables: dict[str, Variable] = side.by_name
@@ -52,17 +55,18 @@ class OperatingPoint:
         self.nx = len(self.state_names)
         self._held = Instance(side, Interface.MODEL_EXCHANGE)
         self.instance = self._held.instance
-        try:
-            self.provides_directional_derivative = provides_directional_derivatives(
-                md, self._held.dir, side.fmi_version
-            )
-            self._initialize(parameters or {})
-        except RunnerError:
-            self.close()
-            raise
-        except Exception as e:  # an FMU refused (fmpy raises FMICallException)
-            self.close()
-            raise RunnerError(f"cannot initialise {self.what}: {e}") from e
+        with problems_during() as said:
+            try:
+                self.provides_directional_derivative = provides_directional_derivatives(
+                    md, self._held.dir, side.fmi_version
+                )
+                self._initialize(parameters or {})
+            except RunnerError:
+                self.close()
+                raise
+            except Exception as e:  # an FMU refused (fmpy raises FMICallException): its reason
+                self.close()
+                raise RunnerError(f"cannot initialise {self.what}: {said[-1] if said else e}") from e
         self._states = States(self.instance, self.nx)
         #: one vectorised real get/set per list of names asked for
         self._io: dict[tuple[str, ...], RealIO] = {}

@@ -11,7 +11,7 @@ import time
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
-from ..connections import load_side
+from ..connections import contract, load_side
 from ..cosim import MAX_INPUT_DERIVATIVES, Master
 from ..errors import RunnerError
 from ..fmi import FmiVersion, Interface
@@ -24,7 +24,9 @@ from .common import (
     add_quiet,
     add_set,
     configure_logging,
+    make_out,
     option,
+    positive,
     run,
     say_unless,
     show_warnings,
@@ -105,9 +107,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     me = p.add_argument_group("model exchange")
     me.add_argument("--method", choices=METHODS, default="RK45", help="scipy solver (default: %(default)s)")
-    me.add_argument("--rtol", type=float, default=1e-8, help="relative tolerance (default: %(default)s)")
-    me.add_argument("--atol", type=float, default=1e-8, help="absolute tolerance (default: %(default)s)")
-    me.add_argument("--max-step", type=float, default=math.inf, help="maximum solver step [s] (default: none)")
+    me.add_argument("--rtol", type=positive, default=1e-8, help="relative tolerance (default: %(default)s)")
+    me.add_argument("--atol", type=positive, default=1e-8, help="absolute tolerance (default: %(default)s)")
+    me.add_argument("--max-step", type=positive, default=math.inf, help="maximum solver step [s] (default: none)")
     add_out(p)
     p.add_argument("--no-plots", action="store_true", help="do not write PNG figures")
     add_quiet(p)
@@ -165,6 +167,7 @@ def _fly(
     controller = load_side(args.controller, "controller")
     plant = load_side(args.plant, "plant")
     setup = prepare(controller, plant, params)
+    make_out(args.out)
     say(f"controller: {args.controller} ({controller.md.modelName}, FMI {controller.fmi_version.value})")
     say(f"plant:      {args.plant} ({plant.md.modelName}, FMI {plant.fmi_version.value})")
     say(setup.connections.report())
@@ -243,16 +246,17 @@ def _fly(
     )
 
     kappa = kappa_f(controller, setup.assignments)
-    os.makedirs(args.out, exist_ok=True)
     csv_path = os.path.join(args.out, "closed_loop.csv")
     write_csv(names, data, csv_path)
-    summary = summarize(names, data, wall_time=wall, kappa_f=kappa, meta=meta)
+    buses = contract(controller, plant)
+    summary = summarize(names, data, buses, wall_time=wall, kappa_f=kappa, meta=meta)
     write_summary(summary, args.out)
     written = [csv_path, os.path.join(args.out, "summary.json"), os.path.join(args.out, "summary.md")]
     if not args.no_plots:
         from ..plots import make_plots, units_of
 
-        written += make_plots(names, data, args.out, kappa_f=kappa, units=units_of(controller, plant))
+        units = units_of(controller, plant)
+        written += make_plots(names, data, args.out, units, buses.measured.position, kappa_f=kappa)
     from ..report.run import report_run
 
     run, report = report_run(args.out, chosen, setup, names, data, summary)
