@@ -1,6 +1,6 @@
 //! Typed errors of the core: never a NaN where a value is undefined.
 
-use std::fmt;
+use core::fmt;
 
 use crate::integrator::StepTooLong;
 
@@ -93,7 +93,7 @@ impl fmt::Display for HeliError {
     }
 }
 
-impl std::error::Error for HeliError {}
+impl core::error::Error for HeliError {}
 
 impl From<StepTooLong> for HeliError {
     fn from(e: StepTooLong) -> Self {

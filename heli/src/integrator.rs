@@ -1,9 +1,10 @@
 //! Fixed-step RK4 and the substep/event schedule both FMUs use inside doStep.
 
-use std::ops::{Add, Mul};
+use core::ops::{Add, Mul};
 
 use nalgebra::SMatrix;
 
+use crate::float;
 use crate::real::Real;
 
 /// One classical RK4 step of `ẋ = f(t, x)` from `(t, x)` over `h`. `T` is
@@ -61,14 +62,14 @@ impl<T: Real, const R: usize, const C: usize> Finite for SMatrix<T, R, C> {
 /// the `nested` fields states of this kind themselves).
 macro_rules! fieldwise_state {
     ($ty:ident { $($field:ident),+ }) => {
-        impl std::ops::Add for $ty {
+        impl core::ops::Add for $ty {
             type Output = $ty;
             #[inline(always)]
             fn add(self, other: $ty) -> $ty {
                 $ty { $($field: self.$field + other.$field),+ }
             }
         }
-        impl std::ops::Mul<f64> for $ty {
+        impl core::ops::Mul<f64> for $ty {
             type Output = $ty;
             #[inline(always)]
             fn mul(self, k: f64) -> $ty {
@@ -83,7 +84,7 @@ macro_rules! fieldwise_state {
         }
     };
     ($ty:ident<T> { $($field:ident),+ $(; $($nested:ident),+)? }) => {
-        impl<T: $crate::real::Real> std::ops::Add for $ty<T> {
+        impl<T: $crate::real::Real> core::ops::Add for $ty<T> {
             type Output = $ty<T>;
             #[inline(always)]
             fn add(self, other: $ty<T>) -> $ty<T> {
@@ -93,7 +94,7 @@ macro_rules! fieldwise_state {
                 }
             }
         }
-        impl<T: $crate::real::Real> std::ops::Mul<f64> for $ty<T> {
+        impl<T: $crate::real::Real> core::ops::Mul<f64> for $ty<T> {
             type Output = $ty<T>;
             #[inline(always)]
             fn mul(self, k: f64) -> $ty<T> {
@@ -170,7 +171,7 @@ pub fn advance<S: Stepper>(system: &mut S, t: f64, h: f64, max_step: f64) -> Res
             _ => t_end,
         };
         let span = seg_end - t_cur;
-        let n = ((span / max_step) - 1e-9).ceil().max(1.0) as usize;
+        let n = float::ceil((span / max_step) - 1e-9).max(1.0) as usize;
         let dt = span / n as f64;
         for i in 0..n {
             system.substep(t_cur + i as f64 * dt, dt)?;

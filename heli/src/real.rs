@@ -3,11 +3,12 @@
 //! `f64`; states and inputs are the scalar. With `f64` each function is the
 //! f64 code it always was, so simulation results do not change by a bit.
 
-use std::ops::{Add, Div, Mul, Sub};
+use core::ops::{Add, Div, Mul, Sub};
 
 use nalgebra::RealField;
 
 /// The value and one directional derivative: `re + eps ε`, `ε² = 0`.
+#[cfg(feature = "std")]
 pub use num_dual::Dual64;
 
 /// A real scalar of the physics: `f64` or [`Dual64`].
@@ -43,7 +44,7 @@ impl Real for f64 {
     }
     #[inline(always)]
     fn atan2_of(y: f64, x: f64) -> f64 {
-        y.atan2(x)
+        crate::float::atan2(y, x)
     }
     #[inline(always)]
     fn tanh_of(x: f64) -> f64 {
@@ -51,6 +52,7 @@ impl Real for f64 {
     }
 }
 
+#[cfg(feature = "std")]
 impl Real for Dual64 {
     #[inline]
     fn lift(x: f64) -> Dual64 {

@@ -3,7 +3,10 @@
 
 use nalgebra::{Matrix3, Rotation3, Vector3, Vector4};
 
-use crate::real::{Dual64, Real};
+use crate::float;
+#[cfg(feature = "std")]
+use crate::real::Dual64;
+use crate::real::Real;
 
 /// `x^×`, the skew-symmetric matrix with `x^× y = x × y` (Section 2.1).
 pub fn hat<T: Real>(x: &Vector3<T>) -> Matrix3<T> {
@@ -85,6 +88,7 @@ pub fn nearest_rotation(r: &Matrix3<f64>) -> Option<Matrix3<f64>> {
 /// (S symmetric). On SO(3) (S = I) that is the projection of dR onto the
 /// tangent space, Q skew(Qᵀ dR). `None` if (tr S) I − S is singular (S far
 /// from I: `r` near no rotation).
+#[cfg(feature = "std")]
 pub fn nearest_rotation_along(r: &Matrix3<Dual64>, q: &Matrix3<f64>) -> Option<Matrix3<Dual64>> {
     let value = r.map(|x| x.re);
     let d_r = r.map(|x| x.eps);
@@ -105,7 +109,7 @@ pub type Quaternion<T = f64> = Vector4<T>;
 pub fn quaternion_of_rotation(r: &Matrix3<f64>) -> Quaternion {
     let t = r.trace();
     let q = if t >= r[(0, 0)] && t >= r[(1, 1)] && t >= r[(2, 2)] {
-        let s = 2.0 * (1.0 + t).sqrt();
+        let s = 2.0 * float::sqrt(1.0 + t);
         Vector4::new(
             0.25 * s,
             (r[(2, 1)] - r[(1, 2)]) / s,
@@ -113,7 +117,7 @@ pub fn quaternion_of_rotation(r: &Matrix3<f64>) -> Quaternion {
             (r[(1, 0)] - r[(0, 1)]) / s,
         )
     } else if r[(0, 0)] >= r[(1, 1)] && r[(0, 0)] >= r[(2, 2)] {
-        let s = 2.0 * (1.0 + r[(0, 0)] - r[(1, 1)] - r[(2, 2)]).sqrt();
+        let s = 2.0 * float::sqrt(1.0 + r[(0, 0)] - r[(1, 1)] - r[(2, 2)]);
         Vector4::new(
             (r[(2, 1)] - r[(1, 2)]) / s,
             0.25 * s,
@@ -121,7 +125,7 @@ pub fn quaternion_of_rotation(r: &Matrix3<f64>) -> Quaternion {
             (r[(0, 2)] + r[(2, 0)]) / s,
         )
     } else if r[(1, 1)] >= r[(2, 2)] {
-        let s = 2.0 * (1.0 - r[(0, 0)] + r[(1, 1)] - r[(2, 2)]).sqrt();
+        let s = 2.0 * float::sqrt(1.0 - r[(0, 0)] + r[(1, 1)] - r[(2, 2)]);
         Vector4::new(
             (r[(0, 2)] - r[(2, 0)]) / s,
             (r[(0, 1)] + r[(1, 0)]) / s,
@@ -129,7 +133,7 @@ pub fn quaternion_of_rotation(r: &Matrix3<f64>) -> Quaternion {
             (r[(1, 2)] + r[(2, 1)]) / s,
         )
     } else {
-        let s = 2.0 * (1.0 - r[(0, 0)] - r[(1, 1)] + r[(2, 2)]).sqrt();
+        let s = 2.0 * float::sqrt(1.0 - r[(0, 0)] - r[(1, 1)] + r[(2, 2)]);
         Vector4::new(
             (r[(1, 0)] - r[(0, 1)]) / s,
             (r[(0, 2)] + r[(2, 0)]) / s,

@@ -1,10 +1,12 @@
 //! Reference trajectories p_c with analytic ṗ_c and p̈_c.
 
+use core::f64::consts::PI;
 use nalgebra::{Scalar, Vector3};
 use serde::{Deserialize, Serialize};
-use std::f64::consts::PI;
 
-use crate::real::{Dual64, Real};
+#[cfg(feature = "std")]
+use crate::real::Dual64;
+use crate::real::Real;
 
 /// p_c, ṗ_c, p̈_c at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -14,6 +16,7 @@ pub struct RefPoint<T: Scalar = f64> {
     pub a: Vector3<T>,
 }
 
+#[cfg(feature = "std")]
 impl RefPoint {
     /// This point moving along `direction`: each entry the dual number
     /// (value, rate).

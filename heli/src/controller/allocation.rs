@@ -3,6 +3,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::error::HeliError;
+use crate::float;
 use crate::params::Rotor;
 use crate::real::Real;
 
@@ -34,7 +35,7 @@ pub fn allocate<T: Real>(
 ) -> Result<Vector3<T>, HeliError> {
     let (tau_a, tau_b) = torque_matrices(rotor, t_m);
     let det = tau_a.determinant().value();
-    let scale = tau_a.map(T::value).abs().max().powi(3);
+    let scale = float::powi(tau_a.map(T::value).abs().max(), 3);
     let well_conditioned = det.abs() > 1e-12 * scale; // false for NaN too
     if !well_conditioned {
         return Err(HeliError::AllocationSingular { det });

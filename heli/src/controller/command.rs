@@ -5,6 +5,7 @@
 use nalgebra::{Matrix3, Scalar, Vector3};
 
 use crate::error::HeliError;
+use crate::float;
 use crate::real::Real;
 use crate::so3::hat;
 
@@ -60,7 +61,7 @@ pub fn command_attitude(u: &Vector3<f64>) -> Result<Matrix3<f64>, HeliError> {
 pub fn command_attitude_euler_formula(u: &Vector3<f64>) -> Result<Matrix3<f64>, HeliError> {
     let (b, _) = unit_thrust_direction(u)?;
     let cos_phi = b.z;
-    let sin_phi = (1.0 - cos_phi * cos_phi).max(0.0).sqrt();
+    let sin_phi = float::sqrt((1.0 - cos_phi * cos_phi).max(0.0));
     if sin_phi == 0.0 {
         return Ok(Matrix3::identity());
     }

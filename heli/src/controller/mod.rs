@@ -29,7 +29,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::HeliError;
 use crate::integrator::{self, time_eps, Finite, Stepper};
 use crate::params::{ControllerParams, ReferenceKind};
-use crate::real::{Dual64, Real};
+#[cfg(feature = "std")]
+use crate::real::Dual64;
+use crate::real::Real;
 use crate::so3;
 use crate::trajectory::{self, RefPoint, LIFT_END};
 
@@ -58,6 +60,7 @@ pub struct Measurement<T: Scalar = f64> {
     pub omega: Vector3<T>,
 }
 
+#[cfg(feature = "std")]
 impl Measurement {
     /// This measurement moving along `direction`: each entry the dual number
     /// (value, rate).
@@ -126,6 +129,7 @@ impl ControllerState {
 
     /// This state moving along `direction`: each entry the dual number
     /// (value, rate).
+    #[cfg(feature = "std")]
     pub fn along(&self, direction: &ControllerState) -> ControllerState<Dual64> {
         ControllerState {
             sigma_hat: self.sigma_hat.zip_map(&direction.sigma_hat, Dual64::new),
@@ -430,6 +434,7 @@ impl Controller {
     /// derivative (forward mode, exact). The measured R is used as
     /// `evaluate` uses it (as it is, or its nearest rotation), moving as
     /// that rotation moves.
+    #[cfg(feature = "std")]
     pub fn evaluate_along(
         &self,
         t: Dual64,
