@@ -32,17 +32,14 @@ from .common import (
 
 if TYPE_CHECKING:
     from ..report import FlownRun
+    from ..setup import Setup
 
 DEFAULT_FMUS = {"controller": "dist/HeliController.fmu", "plant": "dist/HeliPlant.fmu"}
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
-        prog="heli-cosim",
-        description="Closed-loop simulation of HeliController.fmu and a plant FMU (FMI 2.0 or 3.0, "
-        "either with either) over fmpy's low-level API, connected by variable name.",
-    )
-    p.add_argument("--controller", help=f"controller FMU (default: {DEFAULT_FMUS['controller']})")
+def add_fmus(p: argparse.ArgumentParser, controller: str = "controller FMU") -> None:
+    """--controller, --plant, --ssp, --parameter-set, --parameters (`load_setup` reads them)."""
+    p.add_argument("--controller", help=f"{controller} (default: {DEFAULT_FMUS['controller']})")
     p.add_argument("--plant", help=f"plant FMU (default: {DEFAULT_FMUS['plant']})")
     p.add_argument(
         "--ssp", metavar="FILE.ssp", help="fly the controller and plant of this SSP (instead of --controller/--plant)"
@@ -56,6 +53,100 @@ def build_parser() -> argparse.ArgumentParser:
         help="apply an SSP parameter set file (names as --set takes them; repeatable, after --parameter-set, "
         "before --set)",
     )
+
+
+def load_setup(
+    args: argparse.Namespace, say: Callable[..., None], exit_stack: contextlib.ExitStack
+) -> tuple[Setup, str | None]:
+    """The closed loop `add_fmus`' options and --set describe, said as it is
+    connected, and the SSP parameter set chosen (None without one); an SSP
+    stays unpacked until `exit_stack` closes."""
+    from ..ssp import load_ssp, read_ssv
+
+    params: list[str] = []
+    chosen = None
+    if args.ssp is not None:
+        for role in ("controller", "plant"):
+            if getattr(args, role) is not None:
+                raise RunnerError(f"--{role} and --ssp both name the {role} FMU: give one")
+        with option("--ssp", " "):
+            system = load_ssp(args.ssp)
+        exit_stack.callback(system.close)
+        args.controller, args.plant = system.fmus["controller"], system.fmus["plant"]
+        chosen = args.parameter_set or system.default_set
+        with option("--parameter-set", " "):
+            params += system.parameter_set(args.parameter_set)
+        say(f"ssp:        {args.ssp}, parameter set {chosen or '(none)'}")
+    elif args.parameter_set is not None:
+        raise RunnerError("--parameter-set selects a parameter set of --ssp FILE: give --ssp")
+    for role, default in DEFAULT_FMUS.items():
+        if getattr(args, role) is None:
+            setattr(args, role, default)
+    for ssv in args.parameters:
+        with option("--parameters", " "):
+            params += read_ssv(ssv)
+    with option("--set"):
+        parse_set(args.params)  # checked here to name the option; prepare() parses them with the rest
+    params += args.params
+    controller = load_side(args.controller, "controller")
+    plant = load_side(args.plant, "plant")
+    setup = prepare(controller, plant, params)
+    say(f"controller: {args.controller} ({controller.md.modelName}, FMI {controller.fmi_version.value})")
+    say(f"plant:      {args.plant} ({plant.md.modelName}, FMI {plant.fmi_version.value})")
+    say(setup.connections.report())
+    for note in setup.notes:
+        say(f"note: {note}")
+    for a in setup.assignments:
+        say(f"set {a.role}.{a.var.name} = {a.value}")
+    return setup, chosen
+
+
+def write_run(
+    args: argparse.Namespace,
+    say: Callable[..., None],
+    setup: Setup,
+    chosen: str | None,
+    names: list[str],
+    data: Any,
+    wall: float,
+    meta: dict[str, Any],
+    flown: list[FlownRun] | None = None,
+) -> dict[str, Any]:
+    """Into `args.out`: the CSV, the summary (with `meta`), the figures unless
+    --no-plots, the report; then says the summary. Returns it."""
+    from ..summary import kappa_f, summarize, to_markdown, write_csv, write_summary
+
+    controller, plant = setup.controller, setup.plant
+    kappa = kappa_f(controller, setup.assignments)
+    os.makedirs(args.out, exist_ok=True)
+    csv_path = os.path.join(args.out, "closed_loop.csv")
+    write_csv(names, data, csv_path)
+    summary = summarize(names, data, wall_time=wall, kappa_f=kappa, meta=meta)
+    write_summary(summary, args.out)
+    written = [csv_path, os.path.join(args.out, "summary.json"), os.path.join(args.out, "summary.md")]
+    if not args.no_plots:
+        from ..plots import make_plots, units_of
+
+        written += make_plots(names, data, args.out, kappa_f=kappa, units=units_of(controller, plant))
+    from ..report.run import report_run
+
+    run, report = report_run(args.out, chosen, setup, names, data, summary)
+    written.append(report)
+    if flown is not None:
+        flown.append(run)
+    say("")
+    say(to_markdown(summary))
+    say("wrote " + ", ".join(written))
+    return summary
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="heli-cosim",
+        description="Closed-loop simulation of HeliController.fmu and a plant FMU (FMI 2.0 or 3.0, "
+        "either with either) over fmpy's low-level API, connected by variable name.",
+    )
+    add_fmus(p)
     p.add_argument(
         "--interface",
         choices=[i.value for i in Interface],
@@ -134,44 +225,9 @@ def _fly(
 ) -> int:
     from ..cosim import experiment_times, input_derivative_order, plant_input_derivative_order, run_cosim
     from ..modelexchange import run_model_exchange
-    from ..ssp import load_ssp, read_ssv
-    from ..summary import kappa_f, summarize, to_markdown, write_csv, write_summary
 
-    params: list[str] = []
-    chosen = None
-    if args.ssp is not None:
-        for role in ("controller", "plant"):
-            if getattr(args, role) is not None:
-                raise RunnerError(f"--{role} and --ssp both name the {role} FMU: give one")
-        with option("--ssp", " "):
-            system = load_ssp(args.ssp)
-        exit_stack.callback(system.close)
-        args.controller, args.plant = system.fmus["controller"], system.fmus["plant"]
-        chosen = args.parameter_set or system.default_set
-        with option("--parameter-set", " "):
-            params += system.parameter_set(args.parameter_set)
-        say(f"ssp:        {args.ssp}, parameter set {chosen or '(none)'}")
-    elif args.parameter_set is not None:
-        raise RunnerError("--parameter-set selects a parameter set of --ssp FILE: give --ssp")
-    for role, default in DEFAULT_FMUS.items():
-        if getattr(args, role) is None:
-            setattr(args, role, default)
-    for ssv in args.parameters:
-        with option("--parameters", " "):
-            params += read_ssv(ssv)
-    with option("--set"):
-        parse_set(args.params)  # checked here to name the option; prepare() parses them with the rest
-    params += args.params
-    controller = load_side(args.controller, "controller")
-    plant = load_side(args.plant, "plant")
-    setup = prepare(controller, plant, params)
-    say(f"controller: {args.controller} ({controller.md.modelName}, FMI {controller.fmi_version.value})")
-    say(f"plant:      {args.plant} ({plant.md.modelName}, FMI {plant.fmi_version.value})")
-    say(setup.connections.report())
-    for note in setup.notes:
-        say(f"note: {note}")
-    for a in setup.assignments:
-        say(f"set {a.role}.{a.var.name} = {a.value}")
+    setup, chosen = load_setup(args, say, exit_stack)
+    controller, plant = setup.controller, setup.plant
 
     interface = Interface(args.interface)
     start, stop, step = experiment_times(setup, args.start_time, args.stop_time, args.step)
@@ -241,27 +297,7 @@ def _fly(
         plant=args.plant if args.ssp is None else f"{args.ssp}: plant",
         parameters=[f"{a.role}.{a.var.name}={a.value}" for a in setup.assignments],
     )
-
-    kappa = kappa_f(controller, setup.assignments)
-    os.makedirs(args.out, exist_ok=True)
-    csv_path = os.path.join(args.out, "closed_loop.csv")
-    write_csv(names, data, csv_path)
-    summary = summarize(names, data, wall_time=wall, kappa_f=kappa, meta=meta)
-    write_summary(summary, args.out)
-    written = [csv_path, os.path.join(args.out, "summary.json"), os.path.join(args.out, "summary.md")]
-    if not args.no_plots:
-        from ..plots import make_plots, units_of
-
-        written += make_plots(names, data, args.out, kappa_f=kappa, units=units_of(controller, plant))
-    from ..report.run import report_run
-
-    run, report = report_run(args.out, chosen, setup, names, data, summary)
-    written.append(report)
-    if flown is not None:
-        flown.append(run)
-    say("")
-    say(to_markdown(summary))
-    say("wrote " + ", ".join(written))
+    write_run(args, say, setup, chosen, names, data, wall, meta, flown)
     return 0
 
 
