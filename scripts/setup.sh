@@ -5,7 +5,8 @@
 # HELI_FMU_WINDOWS=0); for AArch64 Linux the Rust target, Debian's cross GCC
 # and glibc and QEMU to test it; for macOS the two Rust targets and zig with
 # cargo-zigbuild (PyPI, in .venv) to build them (each platform unless
-# HELI_FMU_PLATFORMS leaves it out); and a Python virtual environment (.venv)
+# HELI_FMU_PLATFORMS leaves it out); for the controller firmware the Rust
+# target thumbv7em-none-eabihf and qemu-system-arm; and a Python virtual environment (.venv)
 # with fmpy, libcosimpy, the runner and its native master (heli-cosim-native,
 # built from this workspace by maturin); Chromium for the report tests.
 # Idempotent, and quiet where nothing is missing.
@@ -66,6 +67,19 @@ if wants aarch64-linux; then
     echo "setup: installing ${packages[*]} (to link the aarch64-linux binaries and test them under QEMU)"
     apt_install "${packages[@]}"
   fi
+fi
+
+# The controller as firmware (heli-firmware/): the Rust target of the
+# Cortex-M7 and QEMU's system emulator of its board (MPS2 AN500), which
+# heli-pil flies processor-in-the-loop.
+firmware_target=thumbv7em-none-eabihf
+if ! rustup target list --installed | grep -qx "$firmware_target"; then
+  echo "setup: adding the Rust target $firmware_target (the controller firmware)"
+  rustup --quiet target add "$firmware_target"
+fi
+if ! command -v qemu-system-arm >/dev/null; then
+  echo "setup: installing qemu-system-arm (the firmware's board, for heli-pil)"
+  apt_install --no-install-recommends qemu-system-arm
 fi
 
 # Debian's python3 has no ensurepip (so no venv) without python3-venv; the

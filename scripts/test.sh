@@ -10,6 +10,10 @@ cargo fmt --all -- --check
 python3 scripts/tanh.py --check
 python3 scripts/import_cycles.py
 cargo clippy --workspace --all-targets -- -D warnings
+# The controller firmware's own workspace (the Cortex-M7 target): formatted,
+# linted, built with its test boards; the PIL host's Rust side beside it.
+(cd heli-firmware && cargo fmt -- --check && cargo clippy --release --all-targets -- -D warnings)
+scripts/build-firmware.sh
 cargo run --release -p build-fmu
 cargo build --release -p heli
 if [ "${HELI_FMU_WINDOWS:-1}" != 0 ]; then

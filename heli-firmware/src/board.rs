@@ -6,8 +6,11 @@
 
 use heli::controller::{ControlOutput, Measurement};
 use heli::integrator::time_eps;
+use heli::ControllerState;
 use heli::{Controller, ControllerParams, HeliError, RefPoint};
 use nalgebra::{Matrix3, Vector3};
+
+use crate::link::{self, Payload};
 
 /// The inputs, in the order of [`INPUT_NAMES`] (the controller FMU's names).
 pub const INPUTS: usize = 27;
@@ -45,6 +48,18 @@ pub const OUTPUT_NAMES: [&str; OUTPUTS] = [
     "U_z",
 ];
 
+/// HELO's payload: this board's frames, and `firmware` as its name.
+pub fn hello(reply: &mut Payload, firmware: &str) {
+    reply.put(&link::MAGIC);
+    reply.put_u32(link::VERSION);
+    reply.put_u32(INPUTS as u32);
+    reply.put_u32(OUTPUTS as u32);
+    for name in INPUT_NAMES.iter().chain(OUTPUT_NAMES.iter()) {
+        reply.put_name(name);
+    }
+    reply.put_name(firmware);
+}
+
 /// The measurement and external reference of `inputs` ([`INPUT_NAMES`]).
 pub fn measurement_of(inputs: &[f64; INPUTS]) -> (Measurement, RefPoint) {
     let v = |i: usize| Vector3::new(inputs[i], inputs[i + 1], inputs[i + 2]);
@@ -78,13 +93,16 @@ pub fn outputs_of(out: &ControlOutput) -> [f64; OUTPUTS] {
     ]
 }
 
-/// The controller with its time, held inputs and the outputs at that time.
+/// The controller with its time, its held inputs, and the first RK4 stage
+/// of the next step that the outputs' evaluation found.
 pub struct Board {
     controller: Controller,
     time: f64,
     meas: Measurement,
     external: RefPoint,
-    outputs: Option<ControlOutput>,
+    /// The state rate at `time` for the held inputs, if the law used the
+    /// measured R as it was (a projected R is measured again by the step).
+    rate_at_time: Option<ControllerState>,
 }
 
 impl Board {
@@ -96,7 +114,7 @@ impl Board {
             time: t0,
             meas: Measurement::default(),
             external: RefPoint::default(),
-            outputs: None,
+            rate_at_time: None,
         })
     }
 
@@ -108,24 +126,23 @@ impl Board {
         &mut self,
         step: Option<(f64, f64)>,
         inputs: &[f64; INPUTS],
-    ) -> Result<&ControlOutput, HeliError> {
+    ) -> Result<[f64; OUTPUTS], HeliError> {
         if let Some((t, h)) = step {
-            // The outputs at t hold the first RK4 stage, if t is the
-            // controller's time and R was a rotation as measured.
+            // The outputs at t hold the first RK4 stage if t is the
+            // controller's time (the master's t may differ by round-off).
             let rate_at_t = self
-                .outputs
-                .as_ref()
-                .filter(|out| (t - self.time).abs() <= time_eps(t) && out.projected_defect == 0.0)
-                .map(|out| out.state_rate);
+                .rate_at_time
+                .filter(|_| (t - self.time).abs() <= time_eps(t));
             self.controller
                 .do_step_from(t, h, &self.meas, &self.external, rate_at_t.as_ref())?;
             self.time = t + h;
-            self.outputs = None;
+            self.rate_at_time = None;
         }
         (self.meas, self.external) = measurement_of(inputs);
         let out = self
             .controller
             .evaluate(self.time, &self.meas, &self.external)?;
-        Ok(self.outputs.insert(out))
+        self.rate_at_time = (out.projected_defect == 0.0).then_some(out.state_rate);
+        Ok(outputs_of(&out))
     }
 }

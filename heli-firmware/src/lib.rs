@@ -17,7 +17,7 @@ use cortex_m_rt::{exception, ExceptionFrame};
 
 #[panic_handler]
 fn panic(info: &PanicInfo<'_>) -> ! {
-    host::fail(format_args!("panicked: {info}"))
+    host::fail(format_args!("{info}"))
 }
 
 #[exception]

@@ -9,7 +9,7 @@ use core::fmt::Write;
 
 use cortex_m_rt::entry;
 use heli::ControllerParams;
-use heli_firmware::board::{Board, INPUTS, INPUT_NAMES, OUTPUTS, OUTPUT_NAMES};
+use heli_firmware::board::{hello, Board, INPUTS};
 use heli_firmware::link::{self, Fields, Link, LinkError, Payload, Tag};
 use heli_firmware::{host, pil_step_begin, pil_step_end, stack};
 
@@ -27,7 +27,7 @@ fn main() -> ! {
 fn serve() -> Result<(), LinkError> {
     let mut link = Link::open()?;
     let mut reply = Payload::new();
-    hello(&mut reply);
+    hello(&mut reply, FIRMWARE);
     link.send(link::HELLO, reply.as_bytes())?;
     let mut board: Option<Board> = None;
     let mut ticks: u32 = 0;
@@ -86,18 +86,6 @@ enum Failure {
 }
 use Failure::{Fatal, Refused};
 
-/// HELO's payload.
-fn hello(reply: &mut Payload) {
-    reply.put(&link::MAGIC);
-    reply.put_u32(link::VERSION);
-    reply.put_u32(INPUTS as u32);
-    reply.put_u32(OUTPUTS as u32);
-    for name in INPUT_NAMES.iter().chain(OUTPUT_NAMES.iter()) {
-        reply.put_name(name);
-    }
-    reply.put_name(FIRMWARE);
-}
-
 /// PARM: the start time and the parameter block.
 fn parameters(payload: &[u8], reply: &mut Payload) -> Result<Board, Failure> {
     let mut fields = Fields::new(payload);
@@ -144,9 +132,7 @@ fn tick(
     }
     let step = (flags & link::STEP_FIRST != 0).then_some((t, h));
     pil_step_begin(n);
-    let result = board
-        .tick(step, &inputs)
-        .map(heli_firmware::board::outputs_of);
+    let result = board.tick(step, &inputs);
     pil_step_end(n);
     match result {
         Ok(outputs) => {

@@ -8,7 +8,7 @@ import contextlib
 import sys
 import time
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -16,8 +16,14 @@ from ..cosim import CsExperiment, Master, cosim_instances, experiment_times
 from ..errors import RunnerError
 from ..fmi import Interface
 from ..instances import Instance
+from ..pil.bound import transcendental_bound
 from .common import add_out, add_quiet, add_set, configure_logging, option, run, say_unless, show_warnings
 from .cosim import add_fmus, load_setup, write_run
+
+if TYPE_CHECKING:
+    from ..pil.instance import BoardInstance
+    from ..pil.link import Board
+    from ..setup import Setup
 
 #: where scripts/build-firmware.sh leaves what heli-pil needs
 FIRMWARE = "heli-firmware/target/thumbv7em-none-eabihf/release/heli-firmware"
@@ -80,7 +86,7 @@ def _run(args: argparse.Namespace, say: Callable[..., None]) -> int:
         setup, chosen = load_setup(args, say, exit_stack)
         start, stop, step = experiment_times(setup, args.start_time, args.stop_time, args.step)
         counter = None if args.insn_counter == "none" else args.insn_counter
-        with option("--firmware", " "):
+        with option("--firmware", " ", about="firmware"):
             board = Board(args.firmware, counter, args.qemu, timeout=args.board_timeout)
         exit_stack.callback(board.close)
         say(f"board:      {board.hello.firmware} ({args.firmware}) on QEMU {' '.join(_machine())}")
@@ -108,7 +114,7 @@ def _run(args: argparse.Namespace, say: Callable[..., None]) -> int:
             "controller": f"{board.hello.firmware} on QEMU {' '.join(_machine())} (for {args.controller})",
             "plant": args.plant if args.ssp is None else f"{args.ssp}: plant",
             "parameters": [f"{a.role}.{a.var.name}={a.value}" for a in setup.assignments],
-            "pil": pil_figures(board, ctrl),
+            "pil": pil_figures(board, ctrl, setup, names, data, stop),
         }
         write_run(args, say, setup, chosen, names, data, wall, meta)
     return 0
@@ -120,11 +126,15 @@ def _machine() -> tuple[str, ...]:
     return MACHINE
 
 
-def pil_figures(board: Any, ctrl: Any) -> dict[str, Any]:
+def pil_figures(board: Board, ctrl: BoardInstance, setup: Setup, names: list[str], data: np.ndarray,
+                stop: float) -> dict[str, Any]:
     """The board's figures for the summary: its firmware's flash and RAM,
     the worst stack depth, the instructions per control step (the TICKs
-    that stepped), and the largest differences from the shadow FMU."""
+    that stepped), and the largest differences from the shadow FMU with
+    the bound they must keep (`bound`)."""
     stats = ctrl.stats
+    if stats is None:
+        raise RunnerError("the board gave no figures (it was not finished)")
     image = board.image
     figures: dict[str, Any] = {
         "firmware": board.hello.firmware,
@@ -140,10 +150,17 @@ def pil_figures(board: Any, ctrl: Any) -> dict[str, Any]:
             "steps": int(len(stepped)),
             "median": float(np.median(stepped)),
             "p99": float(np.percentile(stepped, 99)),
-            "max": int(stepped.max()) if len(stepped) else None,
+            "max": int(stepped.max()),
         }
     if ctrl.comparison is not None:
-        figures["shadow"] = ctrl.comparison.as_dict()
+        shadow = ctrl.comparison.as_dict()
+        params = {n: float(v.start) for n, v in setup.controller.parameters.items() if v.start is not None}
+        params.update((a.var.name, float(a.value)) for a in setup.assignments if a.role == "controller")
+        t_m = data[:, names.index("T_m")]
+        limit = transcendental_bound(params, int(params["reference"]), stop, (float(t_m.min()), float(t_m.max())))
+        shadow["bound"] = limit
+        shadow["within_bound"] = all(shadow["max_abs_difference"][n] <= b for n, b in limit.items())
+        figures["shadow"] = shadow
     return figures
 
 

@@ -50,7 +50,7 @@ class Firmware:
         try:
             return self.symbols[name]
         except KeyError:
-            raise RunnerError(f"{self.path} has no symbol {name}: not the heli firmware") from None
+            raise RunnerError(f"{self.path} has no symbol {name} (not the heli firmware?)", about="firmware") from None
 
 
 def read_firmware(path: str | Path) -> Firmware:
@@ -60,21 +60,23 @@ def read_firmware(path: str | Path) -> Firmware:
     try:
         data = path.read_bytes()
     except OSError as e:
-        raise RunnerError(f"cannot read the firmware {path}: {e.strerror}") from None
+        raise RunnerError(f"{path}: cannot read it: {e.strerror}", about="firmware") from None
     if data[:4] != b"\x7fELF":
-        raise RunnerError(f"{path} is not an ELF file (no firmware)")
+        raise RunnerError(f"{path} is not an ELF file (no firmware)", about="firmware")
     if data[4] != 1 or data[5] != 1:
-        raise RunnerError(f"{path} is not a 32-bit little-endian ELF file (not a Cortex-M firmware)")
+        raise RunnerError(f"{path} is not a 32-bit little-endian ELF file (not a Cortex-M firmware)", about="firmware")
     try:
         return _parse(path, data)
     except struct.error:
-        raise RunnerError(f"{path} is a truncated ELF file") from None
+        raise RunnerError(f"{path} is a truncated ELF file", about="firmware") from None
 
 
 def _parse(path: Path, data: bytes) -> Firmware:
     (machine,) = struct.unpack_from("<H", data, 18)
     if machine != EM_ARM:
-        raise RunnerError(f"{path} is an ELF file for machine {machine}, not Arm (not a Cortex-M firmware)")
+        raise RunnerError(
+            f"{path} is an ELF file for machine {machine}, not Arm (not a Cortex-M firmware)", about="firmware"
+        )
     shoff, = struct.unpack_from("<I", data, 32)
     shentsize, shnum, shstrndx = struct.unpack_from("<HHH", data, 46)
     headers = [struct.unpack_from("<IIIIIIIIII", data, shoff + i * shentsize) for i in range(shnum)]

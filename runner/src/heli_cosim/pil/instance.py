@@ -25,7 +25,7 @@ import numpy as np
 from ..connections import Side
 from ..errors import RunnerError
 from ..fmi import DiscreteStates, FmiVersion, FmuInstance, RealTransfer
-from .link import FAIL, OUTPUTS, STEP_FIRST, TICK, Board, BoardStats
+from .link import FAIL, OUTPUTS, STEP_FIRST, TICK, Board, BoardError, BoardStats
 
 
 @dataclass
@@ -113,10 +113,16 @@ class BoardInstance:
             self.shadow.setup_experiment(tolerance, start, stop)
 
     def set_values(self, type_name: str, vrs: Sequence[int], values: Sequence[Any]) -> None:
+        """Parameters (for the parameter block) and unconnected inputs (held)."""
         for vr, value in zip(vrs, values):
+            where = self.index.get(int(vr))
+            if where is not None and where[0] == "input":
+                self.inputs[where[1]] = float(value)
+                self.current = False
+                continue
             variable = next((v for v in self.side.md.modelVariables if int(v.valueReference) == int(vr)), None)
             if variable is None or variable.causality != "parameter":
-                raise RunnerError(f"controller: the board takes parameters only, not value reference {vr}")
+                raise RunnerError(f"controller: the board takes parameters and inputs, not value reference {vr}")
             self.parameters[int(vr)] = value
         if self.shadow is not None:
             self.shadow.set_values(type_name, vrs, values)
@@ -183,7 +189,11 @@ class BoardInstance:
         step = self.pending
         flags, (t, h) = (STEP_FIRST, step) if step is not None else (0, (self.time, 0.0))
         self._tick.pack_into(self._request, 0, flags, 0, t, h, *self.inputs)
-        tag, payload = self.board.request(TICK, bytes(self._request))
+        try:
+            tag, payload = self.board.request(TICK, bytes(self._request))
+        except BoardError as e:
+            at = f"the step from t = {t:.6g} s" if step is not None else f"t = {self.time:.6g} s"
+            raise BoardError(f"{e} (at {at})") from None
         if tag == FAIL:
             at = f"step from t = {t:.6g} s" if step is not None else f"t = {self.time:.6g} s"
             raise RunnerError(f"the board's controller refused ({at}): {payload.decode('utf-8', 'replace')}")

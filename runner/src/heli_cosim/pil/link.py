@@ -81,7 +81,6 @@ class Board:
         boot_timeout: float = 30.0,
     ):
         self.image: Firmware = read_firmware(firmware)
-        begin, end = self.image.address(STEP_BEGIN), self.image.address(STEP_END)
         if shutil.which(qemu) is None:
             raise RunnerError(f"{qemu} not found (scripts/setup.sh installs Debian's qemu-system-arm)")
         if plugin is not None and not Path(plugin).is_file():
@@ -100,6 +99,7 @@ class Board:
             cmd = [qemu, *MACHINE, "-nographic", "-monitor", "none", "-serial", "none",
                    "-semihosting-config", "enable=on,target=native", "-kernel", str(Path(firmware).resolve())]
             if plugin is not None:
+                begin, end = self.image.address(STEP_BEGIN), self.image.address(STEP_END)
                 cmd += ["-plugin", f"{Path(plugin).resolve()},begin={begin:#x},end={end:#x},out={self.counts}"]
             self.log = open(self.dir / "board.log", "wb")
             self.proc = subprocess.Popen(cmd, cwd=self.dir, stdin=subprocess.DEVNULL, stdout=self.log,
