@@ -58,3 +58,4 @@ BENCH_QUICK=1 cargo bench -p benches
 .venv/bin/python benches/cosim_loop.py --quick
 .venv/bin/python benches/fmpy_trim.py --runs 1
 .venv/bin/python benches/campaign.py --quick
+.venv/bin/python benches/pil.py --quick
