@@ -4,28 +4,14 @@
 #![no_std]
 #![no_main]
 
+mod faulty;
+
 use cortex_m_rt::entry;
-use heli_firmware::board::hello;
-use heli_firmware::host;
-use heli_firmware::link::{self, Link, Payload};
 
 #[entry]
 fn main() -> ! {
-    let Ok(mut link) = Link::open() else {
-        host::fail(format_args!("no link"))
-    };
-    let mut reply = Payload::new();
-    hello(&mut reply, "hangs (a test board)");
-    let _ = link.send(link::HELLO, reply.as_bytes());
+    faulty::until_first_tick("hangs (a test board)");
     loop {
-        match link.receive() {
-            Ok(request) if request.tag == link::PARAMETERS => {
-                let _ = link.send(link::READY, &[]);
-            }
-            Ok(_) => loop {
-                cortex_m::asm::nop();
-            },
-            Err(e) => host::fail(format_args!("{e}")),
-        }
+        cortex_m::asm::nop();
     }
 }
