@@ -247,14 +247,28 @@ def _fmt(x: Any, digits: int = 4) -> str:
     return str(x)
 
 
+def _entries(entries: dict[str, Any], indent: str = "") -> list[str]:
+    """A bullet per entry; a nested table (heli-pil's board figures) as
+    bullets under its key, its numbers to 4 digits."""
+    lines = []
+    for k, v in entries.items():
+        if isinstance(v, dict):
+            lines.append(f"{indent}- {k}:")
+            lines += _entries(v, indent + "  ")
+            continue
+        if isinstance(v, (list, tuple)):
+            v = ", ".join(str(x) for x in v) if v else "(none)"
+        elif indent and isinstance(v, float):
+            v = _fmt(v)
+        lines.append(f"{indent}- {k}: {v}")
+    return lines
+
+
 def to_markdown(s: dict[str, Any]) -> str:
     lines = ["# Closed-loop summary", ""]
     run = s.get("run")
     if run:
-        for k, v in run.items():
-            if isinstance(v, (list, tuple)):
-                v = ", ".join(str(x) for x in v) if v else "(none)"
-            lines.append(f"- {k}: {v}")
+        lines += _entries(run)
         lines.append("")
     lines.append(
         f"Simulated {_fmt(s['t_start'])}–{_fmt(s['t_end'])} s, {s['samples']} samples, "

@@ -184,7 +184,8 @@ class Board:
             time.sleep(0.005)
 
     def _write(self, data: bytes, timeout: float | None) -> None:
-        deadline = time.monotonic() + (self.timeout if timeout is None else timeout)
+        seconds = self.timeout if timeout is None else timeout
+        deadline = time.monotonic() + seconds
         view = memoryview(data)
         while view:
             try:
@@ -195,43 +196,45 @@ class Board:
                 pass
             except BrokenPipeError:
                 raise self.error("the board closed its link") from None
-            self._wait(self.writer, select.POLLOUT, deadline)
+            self._wait(self.writer, select.POLLOUT, deadline, seconds)
 
     def _receive(self, timeout: float | None) -> tuple[bytes, bytes]:
-        deadline = time.monotonic() + (self.timeout if timeout is None else timeout)
-        header = self._read(HEADER.size, deadline)
+        seconds = self.timeout if timeout is None else timeout
+        deadline = time.monotonic() + seconds
+        header = self._read(HEADER.size, deadline, seconds)
         tag, length = HEADER.unpack(header)
         if length > MAX_PAYLOAD:
             raise self.error(f"protocol error: a reply {tag!r} of {length} bytes")
-        return tag, self._read(length, deadline)
+        return tag, self._read(length, deadline, seconds)
 
-    def _read(self, n: int, deadline: float) -> bytes:
+    def _read(self, n: int, deadline: float, seconds: float) -> bytes:
         buf = self._buffer
         while len(buf) < n:
             try:
                 chunk = os.read(self.reader, 65536)
             except BlockingIOError:
-                self._wait(self.reader, select.POLLIN, deadline)
+                self._wait(self.reader, select.POLLIN, deadline, seconds)
                 continue
             if not chunk:
                 # end of file: the board's end is closed (it exited), or
                 # not yet opened (booting)
                 self._check_alive("answering")
-                self._wait(self.reader, select.POLLIN, deadline)
+                self._wait(self.reader, select.POLLIN, deadline, seconds)
                 continue
             buf += chunk
         out = bytes(buf[:n])
         del buf[:n]
         return out
 
-    def _wait(self, fd: int, event: int, deadline: float) -> None:
-        """Until `fd` is ready for `event`, in slices that check the board is alive."""
+    def _wait(self, fd: int, event: int, deadline: float, seconds: float) -> None:
+        """Until `fd` is ready for `event` (by `deadline`, `seconds` after the
+        wait began), in slices that check the board is alive."""
         poller = select.poll()
         poller.register(fd, event)
         while True:
             left = deadline - time.monotonic()
             if left <= 0:
-                raise self.error(f"the board stopped answering: no reply within {self.timeout:g} s")
+                raise self.error(f"the board stopped answering: no reply within {seconds:g} s")
             ready = poller.poll(min(left, 0.05) * 1000)
             if any(ev & (event | select.POLLERR) for _, ev in ready):
                 return
