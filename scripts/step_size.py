@@ -24,6 +24,7 @@ import numpy as np
 
 import heli_cosim
 from heli_cosim.agreement import PROBE_TIMES, agreement
+from heli_cosim.connections import Buses, load_side
 from heli_cosim.cosim import run_cosim
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -63,6 +64,7 @@ def main() -> None:
     ap.add_argument("--steps", type=float, nargs="+", default=[0.001, 0.002, 0.005, 0.01, 0.02])
     args = ap.parse_args()
     t0 = time.perf_counter()
+    position = Buses.of_plant(load_side(args.plant, "plant")).measured.position
     reference = heli_cosim.run_model_exchange(
         args.controller, args.plant, stop_time=60.0, output_interval=0.01, rtol=1e-8, atol=1e-8
     )
@@ -82,10 +84,10 @@ def main() -> None:
                 args.controller, args.plant, step=step, output_interval=interval,
                 input_derivatives=order, plant_input_derivatives=plant_order,
             )  # fmt: skip
-            share, t, distance = agreement(names, data, *reference).worst
+            share, t, distance = agreement(names, data, *reference, position).worst
             e_r = peak_attitude_error(names, data)
             cells.append(f"{share:.2f} ({distance * 100:.3g} cm at {t:g} s); e_R {e_r:.4f}")
-            share, t, distance = agreement(names, data, *reference, times=before_drop).worst
+            share, t, distance = agreement(names, data, *reference, position, times=before_drop).worst
             e_r = peak_attitude_error(names, data, before=MASS_DROP)
             early_cells.append(f"{share:.2f} ({distance * 100:.3g} cm at {t:g} s); e_R {e_r:.4f}")
         whole.append((step, cells))

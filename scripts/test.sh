@@ -15,7 +15,7 @@ cargo clippy --workspace --all-targets -- -D warnings
 (cd heli-firmware && cargo fmt -- --check && cargo clippy --release --all-targets -- -D warnings)
 scripts/build-firmware.sh
 cargo run --release -p build-fmu
-cargo build --release -p heli
+cargo build --release -p heli-sim
 if [ "${HELI_FMU_WINDOWS:-1}" != 0 ]; then
   # The crates with code of their own for Windows, linted for it (release:
   # the host's build scripts, bindgen above all, are built already); the
@@ -28,8 +28,7 @@ if [ "${HELI_FMU_WINDOWS:-1}" != 0 ]; then
 else
   echo "test: HELI_FMU_WINDOWS=0: no win64 build, nothing run under Wine; its tests show as ignored/skipped (CI=true: they fail)"
 fi
-# ---- issue 23: AArch64 Linux under QEMU (begin) ----
-# The test master whose aarch64 build tests/tests/aarch64_vs_x86_64.rs flies
+# AArch64 Linux under QEMU: the test master whose aarch64 build tests/tests/aarch64_vs_x86_64.rs flies
 # under qemu-aarch64 against the x86-64 one, and the robustness suite (both
 # ABIs) on the packaged aarch64-linux binaries. The macOS binaries are built
 # and checked by build-fmu above only (no Mac here).
@@ -39,7 +38,6 @@ if [ -z "${HELI_FMU_PLATFORMS:-}" ] || [[ ",${HELI_FMU_PLATFORMS// /}," == *",aa
 else
   echo "test: HELI_FMU_PLATFORMS without aarch64-linux: nothing run under QEMU"
 fi
-# ---- issue 23: AArch64 Linux under QEMU (end) ----
 cargo test --workspace
 .venv/bin/ruff check --config runner/pyproject.toml runner tests/python benches scripts
 .venv/bin/mypy --config-file runner/pyproject.toml runner/src/heli_cosim runner/tests tests/python benches/*.py scripts/*.py

@@ -135,24 +135,28 @@ fn zig_lib(root: &Path) -> Result<PathBuf, String> {
         .ok_or_else(|| format!("zig beside {exe} has no lib/libc/darwin/libSystem.tbd"))
 }
 
-/// The link-time stand-in for macOS's libSystem that ld64.lld reads: zig's
-/// text stub (`.tbd`, the symbols and install name of the real library,
-/// no code) less the `arm64e.x1` targets lld does not know, also as
-/// libc.tbd and libm.tbd (rustc links -lSystem -lc -lm; in Apple's SDK
-/// those two are the same stub). Written below `target/`.
-fn macos_stubs(root: &Path, zig_lib: &Path) -> Result<PathBuf, String> {
+/// A macOS SDK as far as linking needs one: `usr/lib` holding the link-time
+/// stand-in for libSystem that ld64.lld reads, zig's text stub (`.tbd`,
+/// the symbols and install name of the real library, no code) less the
+/// `arm64e.x1` targets lld does not know, also as libc.tbd and libm.tbd
+/// (rustc links -lSystem -lc -lm; in Apple's SDK those two are the same
+/// stub). Written below `target/`. It is the builds' `SDKROOT`: rustc then
+/// passes it to lld as the system library root instead of asking Xcode's
+/// `xcrun` for one (which this machine has not) and warning for each crate.
+fn macos_sdk(root: &Path, zig_lib: &Path) -> Result<PathBuf, String> {
     let source = zig_lib.join("libc/darwin/libSystem.tbd");
     let text = fs::read_to_string(&source).map_err(|e| format!("{}: {e}", source.display()))?;
     let stub = without_unknown_targets(&text);
-    let dir = target_dir(root).join("macos-stubs");
-    fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let sdk = target_dir(root).join("macos-sdk");
+    let lib = sdk.join("usr/lib");
+    fs::create_dir_all(&lib).map_err(|e| format!("{}: {e}", lib.display()))?;
     for name in ["libSystem.tbd", "libc.tbd", "libm.tbd"] {
-        let path = dir.join(name);
+        let path = lib.join(name);
         if fs::read_to_string(&path).ok().as_deref() != Some(stub.as_str()) {
             fs::write(&path, &stub).map_err(|e| format!("{}: {e}", path.display()))?;
         }
     }
-    Ok(dir)
+    Ok(sdk)
 }
 
 /// `tbd` text without the `arm64e.x1-*` entries of its target lists (each
@@ -181,9 +185,18 @@ fn deployment_target(p: &Platform) -> &'static str {
     }
 }
 
+/// build-fmu itself, the linker of the Windows and macOS builds (the real
+/// one in `fmu_link::LINKER_VAR`): it links with rustc's export list less
+/// fmi-sys's `callback_log` (`fmu_link::link`).
+fn export_linker() -> Result<String, String> {
+    std::env::current_exe()
+        .map(|exe| exe.display().to_string())
+        .map_err(|e| format!("cannot find build-fmu's own path (it links the FMUs): {e}"))
+}
+
 /// The environment of the macOS build of `p`: `cargo zigbuild` (zig
 /// compiles fmi-sys's C shim and gives bindgen the headers), but linked by
-/// ld64.lld through scripts/fmu-link.sh, because zig's linker ignores
+/// ld64.lld through [`export_linker`], because zig's linker ignores
 /// rustc's export list (it would export the whole Rust runtime); lld
 /// honours it, names the dylib, and signs arm64 code ad hoc.
 fn darwin_toolchain(root: &Path, p: &Platform) -> Result<Env, String> {
@@ -197,15 +210,15 @@ fn darwin_toolchain(root: &Path, p: &Platform) -> Result<Env, String> {
         return Err("cargo-zigbuild (PyPI, in .venv) is not installed".into());
     }
     let zig_lib = zig_lib(root)?;
-    let stubs = macos_stubs(root, &zig_lib)?;
+    let sdk = macos_sdk(root, &zig_lib)?;
     let lld = rust_lld()?;
     let flags = [
-        format!("-Clinker={}", root.join("scripts/fmu-link.sh").display()),
+        format!("-Clinker={}", export_linker()?),
         "-Clinker-flavor=ld64.lld".into(),
-        format!("-Clink-arg=-L{}", stubs.display()),
     ];
     Ok(vec![
         ("PATH".into(), venv_path(root)),
+        ("SDKROOT".into(), sdk.display().to_string()),
         (
             "MACOSX_DEPLOYMENT_TARGET".into(),
             deployment_target(p).into(),
@@ -222,7 +235,7 @@ fn darwin_toolchain(root: &Path, p: &Platform) -> Result<Env, String> {
         ),
         (cargo_target_var(triple, "RUSTFLAGS"), flags.join(" ")),
         // rustc passes lld's `-flavor darwin` itself for this flavour.
-        ("HELI_FMU_LINKER".into(), lld.display().to_string()),
+        (fmu_link::LINKER_VAR.into(), lld.display().to_string()),
     ])
 }
 
@@ -238,11 +251,8 @@ pub fn toolchain(root: &Path, p: &Platform) -> Result<(&'static str, Env), Strin
                 "build",
                 vec![
                     (name, value),
-                    (
-                        cargo_target_var(triple, "LINKER"),
-                        root.join("scripts/fmu-link.sh").display().to_string(),
-                    ),
-                    ("HELI_FMU_LINKER".into(), "x86_64-w64-mingw32-gcc".into()),
+                    (cargo_target_var(triple, "LINKER"), export_linker()?),
+                    (fmu_link::LINKER_VAR.into(), "x86_64-w64-mingw32-gcc".into()),
                 ],
             ))
         }

@@ -1,5 +1,5 @@
 //! The AArch64 Linux binaries of the packaged FMUs against the x86-64 Linux
-//! ones (issue 23), on the FMI 3.0 archives `dist/fmi3/*.fmu` (FMI 2.0 has
+//! ones, on the FMI 3.0 archives `dist/fmi3/*.fmu` (FMI 2.0 has
 //! no folder for AArch64 Linux): the test master `archive-master` built
 //! natively loads `binaries/x86_64-linux`, built for
 //! aarch64-unknown-linux-gnu and run under `qemu-aarch64 -L
@@ -13,12 +13,12 @@
 //! and say so; a `HELI_FMU_PLATFORMS` without `aarch64-linux` skips them
 //! with a notice.
 
-mod cross;
+mod support;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use cross::{target_dir, Foreign};
+use support::cross::{target_dir, Foreign};
 
 /// The glibc of Debian's AArch64 cross toolchain (libc6-arm64-cross), where
 /// QEMU finds the dynamic loader and libraries of AArch64 programs.
