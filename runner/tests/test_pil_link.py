@@ -1,7 +1,7 @@
 """heli-pil's host side without QEMU: the firmware ELF reader on a file made
 here, the link against fake boards (Python scripts in QEMU's place that speak,
 break or leave the protocol), the board as the controller instance, and the
-bound. tests/python/test_pil.py flies the real firmware."""
+bound. tests/python/test_pil.py flies the real firmware (one name a file across both test folders)."""
 
 from __future__ import annotations
 
