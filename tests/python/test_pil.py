@@ -84,7 +84,7 @@ def test_the_board_flies_the_fmu_pairs_trajectory(runs):
     distance = np.linalg.norm(data[:, position] - fmu_data[:, position], axis=1)
     assert distance.max() <= 1e-6
     # and the runner's oracle tolerance, 5 cm + 3 % of ||p_e||, with the FMU pair as the reference
-    share, at, _ = agreement(names, data, fmu_names, fmu_data).worst
+    share, at, _ = agreement(names, data, fmu_names, fmu_data, position=("p_x", "p_y", "p_z")).worst
     assert share <= 1.0, f"{share} of the tolerance at t = {at}"
 
 
