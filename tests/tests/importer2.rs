@@ -63,12 +63,7 @@ fn controller_cs_hover_thrust_is_weight() {
     fmu.get_real(&ctl::P_HOVER, &mut hover)
         .expect("get p_hover");
     assert_eq!(hover, [0.0, 0.0, 10.0], "default p_hover");
-    // at rest at the hover point, level
-    let mut meas = [0.0; 18];
-    meas[2] = 10.0;
-    meas[6] = 1.0;
-    meas[10] = 1.0;
-    meas[14] = 1.0;
+    let meas = ctl::at_rest_at_hover();
     fmu.set_real(&ctl::MEAS, &meas).expect("set inputs");
     fmu.exit_initialization_mode()
         .expect("exit_initialization_mode");

@@ -103,11 +103,7 @@ fn controller_hovers_and_steps_in_co_simulation() {
     // The Integer `reference` is an Int32 in FMI 3.0: 2 = hover.
     fmu.set_int32(&[ctl::REFERENCE], &[2])
         .expect("set reference");
-    let mut meas = [0.0; 18];
-    meas[2] = 10.0;
-    meas[6] = 1.0;
-    meas[10] = 1.0;
-    meas[14] = 1.0;
+    let meas = ctl::at_rest_at_hover();
     fmu.set_float64(&ctl::MEAS, &meas).expect("set inputs");
     fmu.exit_initialization_mode()
         .expect("exit_initialization_mode");

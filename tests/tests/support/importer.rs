@@ -73,4 +73,15 @@ pub mod controller {
     pub const OUTPUTS: [u32; 4] = [200, 201, 202, 203];
     pub const E_R_NORM: u32 = 213;
     pub const SIGMA_HAT: [u32; 3] = [214, 215, 216];
+
+    /// The measurements `MEAS` of a helicopter at rest at the default hover
+    /// point (0, 0, 10) m, level (R = I).
+    pub fn at_rest_at_hover() -> [f64; 18] {
+        let mut meas = [0.0; 18];
+        meas[2] = 10.0;
+        meas[6] = 1.0;
+        meas[10] = 1.0;
+        meas[14] = 1.0;
+        meas
+    }
 }
