@@ -33,7 +33,7 @@ fn controller(c: &mut Criterion) {
                     let out = ctl.evaluate(t, black_box(&meas), &external).unwrap();
                     black_box(&out);
                     // As the FMU does: the outputs at t hold the first RK4 stage.
-                    ctl.do_step_from(t, 1e-3, black_box(&meas), &external, Some(&out.state_rate))
+                    ctl.do_step_from(t, 1e-3, black_box(&meas), &external, out.first_stage())
                         .unwrap();
                 },
             )

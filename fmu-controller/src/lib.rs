@@ -654,12 +654,9 @@ impl Model for ControllerModel {
         let rate_at_t = self
             .outputs
             .as_ref()
-            .filter(|out| {
-                (t - self.time).abs() <= time_eps(t)
-                    && out.projected_defect == 0.0
-                    && !self.outputs_of_start_attitude
-            })
-            .map(|out| out.state_rate);
+            .filter(|_| (t - self.time).abs() <= time_eps(t) && !self.outputs_of_start_attitude)
+            .and_then(ControlOutput::first_stage)
+            .copied();
         // A failed step leaves the controller as it was (the core's contract).
         let stepped = if self.extrapolating {
             let taylor = InputTaylor::new(&self.inputs, &self.input_rates);
@@ -841,13 +838,13 @@ impl Model for ControllerModel {
         let stepping = self.controller.armed(self.time, &u.meas, &u.external);
         // The outputs read at this point hold the rate, as for a step (with
         // the filter armed, `stepping` is the controller itself).
-        let computed = self.outputs.as_ref().filter(|out| {
-            self.controller.filter_armed
-                && out.projected_defect == 0.0
-                && !self.outputs_of_start_attitude
-        });
+        let computed = self
+            .outputs
+            .as_ref()
+            .filter(|_| self.controller.filter_armed && !self.outputs_of_start_attitude)
+            .and_then(ControlOutput::first_stage);
         let rate = match computed {
-            Some(out) => out.state_rate,
+            Some(rate) => *rate,
             None => stepping
                 .state_rate(self.time, &stepping.state, &u.meas, &u.external)
                 .map_err(ModelError::from_display)?,

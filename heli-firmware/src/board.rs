@@ -142,7 +142,7 @@ impl Board {
         let out = self
             .controller
             .evaluate(self.time, &self.meas, &self.external)?;
-        self.rate_at_time = (out.projected_defect == 0.0).then_some(out.state_rate);
+        self.rate_at_time = out.first_stage().copied();
         Ok(outputs_of(&out))
     }
 }

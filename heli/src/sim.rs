@@ -116,7 +116,7 @@ pub fn run(
         }
         let h = t0 + (k + 1) as f64 * config.step - t;
         let inputs = plant_inputs(&out);
-        controller.do_step_from(t, h, &meas, &external, Some(&out.state_rate))?;
+        controller.do_step_from(t, h, &meas, &external, out.first_stage())?;
         plant.do_step(t, h, &inputs)?;
     }
     Ok(())

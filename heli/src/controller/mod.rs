@@ -165,6 +165,17 @@ pub struct ControlOutput<T: Scalar = f64> {
     pub projected_defect: f64,
 }
 
+impl ControlOutput {
+    /// The state rate a step from this instant may take as its first RK4
+    /// stage ([`Controller::do_step_from`]): only the law's own, of a
+    /// measured R used as it is; a projected R is not the one the step
+    /// integrates with.
+    #[inline]
+    pub fn first_stage(&self) -> Option<&ControllerState> {
+        (self.projected_defect == 0.0).then_some(&self.state_rate)
+    }
+}
+
 /// What the state derivatives need: everything up to ω̃.
 struct Kinematics<T: Scalar> {
     reference: RefPoint<T>,
@@ -563,9 +574,9 @@ impl Controller {
     }
 
     /// [`Controller::do_step`] given the state rate at `t` already computed by
-    /// [`Controller::evaluate`] for the outputs at `t` (`ControlOutput::state_rate`)
-    /// of a measurement whose R is a rotation (`projected_defect` 0):
-    /// the first RK4 stage is not evaluated again.
+    /// [`Controller::evaluate`] for the outputs at `t`
+    /// ([`ControlOutput::first_stage`]): the first RK4 stage is not
+    /// evaluated again.
     pub fn do_step_from(
         &mut self,
         t: f64,
