@@ -5,7 +5,7 @@
 mod support;
 
 use fmi::fmi2::instance::{CoSimulation, Common, ModelExchange};
-use support::importer::{controller as ctl, import, plant};
+use support::importer::{controller as ctl, cs_in_initialization, import, plant};
 
 const M: f64 = 8.2;
 const G: f64 = 9.81;
@@ -14,13 +14,7 @@ const H: f64 = 1e-3;
 #[test]
 fn plant_cs_initializes_and_steps() {
     let imp = import("HeliPlant");
-    let mut fmu = imp
-        .instantiate_cs("plant", false, false)
-        .expect("instantiate_cs");
-    fmu.setup_experiment(None, 0.0, Some(60.0))
-        .expect("setup_experiment");
-    fmu.enter_initialization_mode()
-        .expect("enter_initialization_mode");
+    let mut fmu = cs_in_initialization(&imp, "plant");
     fmu.exit_initialization_mode()
         .expect("exit_initialization_mode");
 
@@ -49,13 +43,7 @@ fn plant_cs_initializes_and_steps() {
 #[test]
 fn controller_cs_hover_thrust_is_weight() {
     let imp = import("HeliController");
-    let mut fmu = imp
-        .instantiate_cs("controller", false, false)
-        .expect("instantiate_cs");
-    fmu.setup_experiment(None, 0.0, Some(60.0))
-        .expect("setup_experiment");
-    fmu.enter_initialization_mode()
-        .expect("enter_initialization_mode");
+    let mut fmu = cs_in_initialization(&imp, "controller");
     // hover at the default p_hover = (0, 0, 10)
     fmu.set_integer(&[ctl::REFERENCE], &[2])
         .expect("set reference");

@@ -9,7 +9,7 @@ mod support;
 use fmi::fmi2::instance::{CoSimulation as _, Common as _};
 use fmi::fmi3::{CoSimulation, Common, Fmi3Model, GetSet, ModelExchange};
 use fmi::traits::FmiImport;
-use support::importer::{controller as ctl, import, import3, plant};
+use support::importer::{controller as ctl, cs_in_initialization, import, import3, plant};
 
 const M: f64 = 8.2;
 const G: f64 = 9.81;
@@ -58,13 +58,7 @@ fn plant_outputs_fmi3(name: &str) -> Vec<f64> {
 /// The same run through the FMI 2.0 importer.
 fn plant_outputs_fmi2(name: &str) -> Vec<f64> {
     let imp = import(name);
-    let mut fmu = imp
-        .instantiate_cs("plant", false, false)
-        .expect("instantiate_cs");
-    fmu.setup_experiment(None, 0.0, Some(60.0))
-        .expect("setup_experiment");
-    fmu.enter_initialization_mode()
-        .expect("enter_initialization_mode");
+    let mut fmu = cs_in_initialization(&imp, "plant");
     fmu.exit_initialization_mode()
         .expect("exit_initialization_mode");
     fmu.set_real(&plant::INPUTS, &[M * G, 0.0, 0.0, 0.0])

@@ -6,6 +6,7 @@
 use std::path::PathBuf;
 
 use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi2::instance::{Common, InstanceCS};
 use fmi::fmi3::import::Fmi3Import;
 
 /// Workspace root (the parent of this crate's manifest directory).
@@ -33,6 +34,19 @@ pub fn import(name: &str) -> Fmi2Import {
     let path = fmu_path(name);
     fmi::import::from_path::<Fmi2Import>(&path)
         .unwrap_or_else(|e| panic!("importing {}: {e:?}", path.display()))
+}
+
+/// A Co-Simulation instance of an FMI 2.0 import in Initialization Mode,
+/// its experiment set up from 0 to 60 s.
+pub fn cs_in_initialization(imp: &Fmi2Import, instance_name: &str) -> InstanceCS {
+    let mut fmu = imp
+        .instantiate_cs(instance_name, false, false)
+        .expect("instantiate_cs");
+    fmu.setup_experiment(None, 0.0, Some(60.0))
+        .expect("setup_experiment");
+    fmu.enter_initialization_mode()
+        .expect("enter_initialization_mode");
+    fmu
 }
 
 /// Unpack and parse `dist/fmi3/<name>.fmu` with the FMI 3.0 importer.
