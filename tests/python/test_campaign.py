@@ -144,6 +144,17 @@ def campaign(args: list[str], **kw) -> subprocess.Popen:
     )
 
 
+def campaign_taking_sigint(args: list[str]) -> subprocess.Popen:
+    """heli-campaign as a terminal starts it, with Ctrl-C delivered: a child
+    inherits an ignored SIGINT (a background job of a script, nohup), so the
+    test's own disposition is a handler while it starts, which exec resets."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        return campaign(args)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def finish(p: subprocess.Popen, timeout: float = 180) -> tuple[int, str, str]:
     try:
         out, err = p.communicate(timeout=timeout)
@@ -235,7 +246,7 @@ def test_resume_after_sigint_flies_only_the_missing_runs(killed_worker_campaign,
     out = tmp_path / "out"
     parts = out / "parts"
     # the fmpy master, whose runs are long enough to be interrupted mid-campaign; the native one resumes
-    p = campaign([sixteen, "--out", str(out), "--workers", "1", "--chunk-size", "1", "--master", "fmpy"])
+    p = campaign_taking_sigint([sixteen, "--out", str(out), "--workers", "1", "--chunk-size", "1", "--master", "fmpy"])
     deadline = time.monotonic() + 120
     while p.poll() is None and time.monotonic() < deadline:
         if parts.is_dir() and len(list(parts.glob("part-*.parquet"))) >= 2:
