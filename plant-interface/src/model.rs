@@ -6,6 +6,8 @@
 //! its [`Extras`]. The state derivatives are looked up in the table's
 //! derivative rows, whose order is the states'.
 
+use std::cell::OnceCell;
+
 use fmi_core::{
     spread_seed, Causality, DefaultExperiment, InputSource, Model, ModelError, ModelInfo,
     ValueReference, VarType, Variable,
@@ -495,11 +497,18 @@ where
         )?;
         let (state, q) = F::Physics::from_coordinates(&x.zip_map(&dx, Dual64::new));
         let u = F::Physics::inputs_along(&self.inputs, &du);
-        let rate = F::Physics::coordinate_rate(&state, &q, &self.plant.derivative(&state, &u));
+        // The physics' rate only if a state derivative is asked for (the
+        // outputs, all an output derivative asks for, are the state's).
+        let rate = OnceCell::new();
+        let rate = || {
+            rate.get_or_init(|| {
+                F::Physics::coordinate_rate(&state, &q, &self.plant.derivative(&state, &u))
+            })
+        };
         let mass = Dual64::from_re(self.plant.mass());
         for (&vr, o) in unknowns.iter().zip(out.iter_mut()) {
             let y = outputs::get(state.as_ref(), || mass, vr)
-                .or_else(|| Self::derivative(&rate, vr))
+                .or_else(|| Self::derivative(rate(), vr))
                 .or_else(|| F::Extras::value(&self.plant, &state, &u, vr))
                 .ok_or_else(|| Self::unknown(vr))?;
             *o = y.eps;
