@@ -415,7 +415,19 @@ impl ControllerModel {
         Ok(())
     }
 
-    /// The controller anew from the parameters (out of line: once a run).
+    /// The state rate the cached outputs computed, as a step from this
+    /// FMU's time takes it for its first RK4 stage
+    /// ([`ControlOutput::first_stage`]); none for the start attitude's.
+    #[inline(always)]
+    fn first_stage(&self) -> Option<&ControllerState> {
+        self.outputs
+            .as_ref()
+            .filter(|_| !self.outputs_of_start_attitude)
+            .and_then(ControlOutput::first_stage)
+    }
+
+    /// The controller anew from the parameters at this FMU's time (out of
+    /// line: once a run).
     #[cold]
     #[inline(never)]
     fn restart(&mut self) -> Result<(), ModelError> {
@@ -638,8 +650,7 @@ impl Model for ControllerModel {
 
     fn exit_initialization(&mut self, t0: f64) -> Result<(), ModelError> {
         self.time = t0;
-        self.controller =
-            Controller::new(self.configured_params()?, t0).map_err(ModelError::from_display)?;
+        self.restart()?;
         self.initialized = true;
         self.outputs = None;
         Ok(())
@@ -651,12 +662,11 @@ impl Model for ControllerModel {
         // an ulp in a third of the steps at h = 1 ms, which must not cost a
         // second evaluation of the law (the layer has checked t against its
         // own time to `time_eps`; this FMU's time follows it).
-        let rate_at_t = self
-            .outputs
-            .as_ref()
-            .filter(|_| (t - self.time).abs() <= time_eps(t) && !self.outputs_of_start_attitude)
-            .and_then(ControlOutput::first_stage)
-            .copied();
+        let rate_at_t = if (t - self.time).abs() <= time_eps(t) {
+            self.first_stage().copied()
+        } else {
+            None
+        };
         // A failed step leaves the controller as it was (the core's contract).
         let stepped = if self.extrapolating {
             let taylor = InputTaylor::new(&self.inputs, &self.input_rates);
@@ -835,21 +845,28 @@ impl Model for ControllerModel {
         debug_assert!(orders.iter().all(|&k| k == 1));
         self.sync_params()?;
         let u = inputs_of(&self.inputs);
-        let stepping = self.controller.armed(self.time, &u.meas, &u.external);
-        // The outputs read at this point hold the rate, as for a step (with
-        // the filter armed, `stepping` is the controller itself).
-        let computed = self
-            .outputs
-            .as_ref()
-            .filter(|_| self.controller.filter_armed && !self.outputs_of_start_attitude)
-            .and_then(ControlOutput::first_stage);
+        // The controller as a step from here runs it: itself once its
+        // filter is armed (after the first step), else an armed copy.
+        let armed;
+        let stepping = if self.controller.filter_armed {
+            &self.controller
+        } else {
+            armed = self.controller.armed(self.time, &u.meas, &u.external);
+            &armed
+        };
+        // The outputs read at this point hold the rate, as for a step.
+        let computed = if self.controller.filter_armed {
+            self.first_stage()
+        } else {
+            None
+        };
         let rate = match computed {
             Some(rate) => *rate,
             None => stepping
                 .state_rate(self.time, &stepping.state, &u.meas, &u.external)
                 .map_err(ModelError::from_display)?,
         };
-        let held = self.law_along(&stepping, 1.0, &rate, &[0.0; inputs::COUNT])?;
+        let held = self.law_along(stepping, 1.0, &rate, &[0.0; inputs::COUNT])?;
         read_dual_parts(&held, vrs, out)?;
         if self.extrapolating {
             let still = ControllerState::default();

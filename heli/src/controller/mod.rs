@@ -338,9 +338,18 @@ impl Controller {
     /// it sits ([`Controller::effective_state`]).
     pub fn armed(&self, t: f64, meas: &Measurement, external: &RefPoint) -> Controller {
         let mut c = self.clone();
-        c.state = self.effective_state(t, meas, external);
-        c.filter_armed = true;
+        c.arm(t, meas, external);
         c
+    }
+
+    /// The command filter armed where it sits, if it is not yet: on U of
+    /// the measurement at `t`, at rest ([`Controller::effective_state`]).
+    #[inline(always)]
+    fn arm(&mut self, t: f64, meas: &Measurement, external: &RefPoint) {
+        if !self.filter_armed {
+            self.state = self.effective_state(t, meas, external);
+            self.filter_armed = true;
+        }
     }
 
     #[inline(always)]
@@ -590,10 +599,7 @@ impl Controller {
             return self.do_step_from(t, h, &projected(meas)?.0, external, None);
         }
         let before = (self.state, self.figure_eight, self.filter_armed);
-        if !self.filter_armed {
-            self.state = self.effective_state(t, meas, external);
-            self.filter_armed = true;
-        }
+        self.arm(t, meas, external);
         let max_step = self.params.solver_step;
         let mut stepper = ControllerStepper {
             controller: self,
@@ -623,8 +629,7 @@ impl Controller {
         let before = (self.state, self.figure_eight, self.filter_armed);
         if !self.filter_armed {
             let (meas, external) = inputs(0.0);
-            self.state = self.effective_state(t, &usable(meas)?, &external);
-            self.filter_armed = true;
+            self.arm(t, &usable(meas)?, &external);
         }
         let max_step = self.params.solver_step;
         let mut stepper = VaryingStepper {
