@@ -16,6 +16,7 @@ use std::cell::{Cell, RefCell};
 use std::ptr;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use crate::instance::{all_finite, same_refs};
 use crate::logging::Logger;
 use crate::model::{InputSource, Model, ModelError};
 use crate::status::{Status, ERROR, OK};
@@ -185,13 +186,8 @@ impl Session<'_> {
     pub fn set_reals<M: Model>(&self, f: &str, vrs: &[ValueReference], values: &[f64]) -> Status {
         // The master's usual set: every required variable in their order,
         // none with a min or max; else each value reference looked up.
-        let all_required = self.unbounded
-            && vrs.len() == self.required.len()
-            && vrs
-                .iter()
-                .zip(self.required)
-                .fold(true, |same, (a, b)| same & (a == b));
-        if !(all_required && values.iter().fold(true, |ok, x| ok & x.is_finite())) {
+        let all_required = self.unbounded && same_refs(vrs, self.required);
+        if !(all_required && all_finite(values)) {
             if let Err(refused) = self.check_each::<M>(f, vrs, values) {
                 return refused;
             }

@@ -80,7 +80,8 @@ impl Category {
     }
 }
 
-const ALL_CATEGORIES: u8 = 0b11_1111;
+/// Every category enabled: one bit each.
+const ALL_CATEGORIES: u8 = (1 << Category::ALL.len()) - 1;
 
 /// One instance's connection to the master's logger.
 pub struct Logger {

@@ -25,21 +25,21 @@ impl Recorder {
     pub fn all(&self) -> Vec<Message> {
         self.0.lock().unwrap_or_else(|e| e.into_inner()).clone()
     }
-    pub fn errors(&self) -> Vec<String> {
+    /// The texts of the messages logged with `status`, in order.
+    pub fn texts(&self, status: Status) -> Vec<String> {
         self.all()
             .into_iter()
-            .filter(|m| m.status == ERROR)
+            .filter(|m| m.status == status)
             .map(|m| m.text)
             .collect()
     }
-
+    /// The texts of the errors, in order.
+    pub fn errors(&self) -> Vec<String> {
+        self.texts(ERROR)
+    }
     /// The texts of the warnings, in order.
     pub fn warnings(&self) -> Vec<String> {
-        self.all()
-            .into_iter()
-            .filter(|m| m.status == WARNING)
-            .map(|m| m.text)
-            .collect()
+        self.texts(WARNING)
     }
     pub fn clear(&self) {
         self.0.lock().unwrap_or_else(|e| e.into_inner()).clear();

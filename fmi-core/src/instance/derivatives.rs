@@ -70,10 +70,9 @@ impl<M: Model> Instance<M> {
         if max == 0 {
             return self.error(format_args!("{f}: not supported ({ATTRIBUTE}=\"0\")"));
         }
-        let limit = "maxOutputDerivativeOrder";
         if !self.checked_output_derivatives.holds_with(vrs, orders) {
             if let Err(s) =
-                self.check_derivative_request(f, vrs, orders, Causality::Output, max, limit)
+                self.check_derivative_request(f, vrs, orders, Causality::Output, max, ATTRIBUTE)
             {
                 return s;
             }

@@ -29,6 +29,20 @@ pub fn time_eps(t: f64) -> f64 {
 /// The longest value-reference array [`CheckedRefs`] remembers.
 pub const CHECKED_REFS_MAX: usize = 32;
 
+/// Whether two arrays of value references are the same. Without early exit
+/// (a few dozen elements): compiles to vector compares instead of a call to
+/// memcmp.
+#[inline(always)]
+pub(crate) fn same_refs(a: &[ValueReference], b: &[ValueReference]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).fold(true, |same, (x, y)| same & (x == y))
+}
+
+/// Whether every value is finite (no early exit either).
+#[inline(always)]
+pub(crate) fn all_finite(values: &[f64]) -> bool {
+    values.iter().fold(true, |ok, x| ok & x.is_finite())
+}
+
 /// The value-reference array of the last call of one kind that passed the
 /// layer's per-element checks of everything that depends on its arrays
 /// only (known, of the right type and, for a set, an input without min and
@@ -81,15 +95,10 @@ impl CheckedRefs {
     /// Whether `vrs` and `with` are the arrays remembered.
     #[inline]
     fn holds_with<K: Key>(&self, vrs: &[ValueReference], with: &[K]) -> bool {
-        // Without early exit (a few dozen elements): compiles to vector
-        // compares instead of a call to memcmp.
         !vrs.is_empty()
             && vrs.len() == self.len
             && with.len() == self.with_len
-            && self.vrs[..self.len]
-                .iter()
-                .zip(vrs)
-                .fold(true, |same, (a, b)| same & (a == b))
+            && same_refs(&self.vrs[..self.len], vrs)
             && self.with[..self.with_len]
                 .iter()
                 .zip(with)

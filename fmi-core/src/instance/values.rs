@@ -8,7 +8,7 @@ use crate::status::{Status, OK};
 use crate::table;
 use crate::variable::{Causality, ValueReference, VarType, Variable};
 
-use super::Instance;
+use super::{all_finite, Instance};
 
 /// Which derivative a request asks for.
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -163,7 +163,7 @@ impl<M: Model> Instance<M> {
         let remembered = known.holds(vrs)
             && known.settable_in & self.state.bit() != 0
             && values.len() == vrs.len()
-            && values.iter().fold(true, |ok, x| ok & x.is_finite());
+            && all_finite(values);
         if !remembered {
             match self.validate_set(f, VarType::Real, vrs, values, |x| x, M::check_real) {
                 Ok(0) => {}
