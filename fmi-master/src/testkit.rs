@@ -262,7 +262,8 @@ pub fn unknowns<M: Model>() -> Vec<u32> {
 /// over `knowns`: fmi2GetDirectionalDerivative (or fmi3's) equals the
 /// central difference to `|dd − fd| ≤ 1e-6 |dd| + floor` (relative 1e-6;
 /// `floor` is the differences' own error on entries that are 0), and what
-/// ModelStructure does not list is exactly 0. `states` as in
+/// ModelStructure does not list is exactly 0; of an FMI 3.0 instance, its
+/// adjoint derivatives too ([`assert_adjoint_transposes`]). `states` as in
 /// [`finite_difference_jacobian`]. Returns the directional Jacobian
 /// (`[j][i]` = ∂unknowns[i]/∂knowns[j]) and the largest `|dd − fd| / |dd|`
 /// over the entries with `|dd| ≥ 1e-3`.
@@ -275,11 +276,7 @@ pub fn assert_jacobian_matches<M: Model>(
 ) -> (Vec<Vec<f64>>, f64) {
     let vars = M::INFO.variables;
     let unknown_vrs = unknowns::<M>();
-    let row = |vr: u32| {
-        vars.iter()
-            .find(|v| v.value_reference == vr)
-            .expect("a row")
-    };
+    let row = |vr: u32| table::find::<M>(vr).expect("a row");
     let listed: Vec<Vec<u32>> = unknown_vrs
         .iter()
         .map(|&vr| {
@@ -307,6 +304,9 @@ pub fn assert_jacobian_matches<M: Model>(
             }
         }
     }
+    if inst.version() == crate::raw::Version::Fmi3 {
+        assert_adjoint_transposes::<M>(inst, knowns, &dd);
+    }
     (dd, worst)
 }
 
@@ -318,10 +318,7 @@ pub fn assert_linear_kinds_hold<M: Model>(knowns: &[u32], jacobians: &[Vec<Vec<f
     use fmi_core::DependencyKind;
     let vars = M::INFO.variables;
     for (i, &vr) in unknowns::<M>().iter().enumerate() {
-        let v = vars
-            .iter()
-            .find(|v| v.value_reference == vr)
-            .expect("a row");
+        let v = table::find::<M>(vr).expect("a row");
         for k in table::dependencies(vars, v).expect("resolved dependencies") {
             if table::dependency_kind(vars, v, k) == DependencyKind::Dependent {
                 continue;
@@ -376,8 +373,8 @@ pub fn assert_adjoint_transposes<M: Model>(
 
 /// At each point, every state derivative and output of `M` over every
 /// continuous state and input of a Model Exchange instance:
-/// [`assert_jacobian_matches`] and [`assert_linear_kinds_hold`], and for
-/// FMI 3.0 [`assert_adjoint_transposes`]. `states`
+/// [`assert_jacobian_matches`] (with FMI 3.0's adjoints) and
+/// [`assert_linear_kinds_hold`]. `states`
 /// are the state value references in state order. Returns the largest
 /// relative difference.
 pub fn assert_directional_derivatives_match<M: Model>(
@@ -406,9 +403,6 @@ pub fn assert_directional_derivatives_match<M: Model>(
         }
         let (dd, w) =
             assert_jacobian_matches::<M>(&inst, states, &knowns, floor, &format!("point {p}"));
-        if inst.version() == crate::raw::Version::Fmi3 {
-            assert_adjoint_transposes::<M>(&inst, &knowns, &dd);
-        }
         worst = worst.max(w);
         jacobians.push(dd);
     }

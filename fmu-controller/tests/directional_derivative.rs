@@ -6,7 +6,7 @@
 //! kinds hold; the adjoint is the transposed Jacobian; a perturbed R is
 //! answered with status OK.
 
-use fmi_master::raw::{RawFmu, RawInstance, Version, CS, ME, OK, WARNING};
+use fmi_master::raw::{RawFmu, RawInstance, CS, ME, OK, WARNING};
 use fmi_master::testkit::{self, Point};
 use heli::controller::command_attitude;
 use heli::so3::{exp, rotation_from_euler_zyx};
@@ -179,9 +179,6 @@ fn model_exchange_derivatives_equal_central_differences() {
                 "{:?} {name}: largest relative difference {worst:e}",
                 fmu.version()
             );
-            if inst.version() == Version::Fmi3 {
-                testkit::assert_adjoint_transposes::<ControllerModel>(&inst, &knowns, &dd);
-            }
             jacobians.push(dd);
         }
         testkit::assert_linear_kinds_hold::<ControllerModel>(&knowns, &jacobians);
@@ -240,7 +237,7 @@ fn co_simulation_derivatives_over_the_inputs_equal_central_differences() {
             let inst = flown_to(&fmu, t);
             let knowns = fmu.vrs("input");
             let what = format!("{:?} at {t} s", fmu.version());
-            let (dd, worst) = testkit::assert_jacobian_matches::<ControllerModel>(
+            let (_, worst) = testkit::assert_jacobian_matches::<ControllerModel>(
                 &inst,
                 &[],
                 &knowns,
@@ -248,9 +245,6 @@ fn co_simulation_derivatives_over_the_inputs_equal_central_differences() {
                 &what,
             );
             eprintln!("{what}: largest relative difference {worst:e}");
-            if inst.version() == Version::Fmi3 {
-                testkit::assert_adjoint_transposes::<ControllerModel>(&inst, &knowns, &dd);
-            }
         }
     }
 }

@@ -5,24 +5,13 @@
 //! tolerance 5 cm + 3 % of ‖p_e‖ of the continuous loop (both FMUs in Model
 //! Exchange, RK4 at 0.25 ms) at the 15 probe times of the runner's oracle.
 
-use std::path::PathBuf;
+mod support;
 
 use fmi_master::raw::{CS, ME};
+use support::importer::fmu_path;
 use tests::closed_loop::{model_exchange, Pair};
 use tests::newton::Newton;
 use tests::trajectory::Trajectory;
-
-fn dist(name: &str) -> PathBuf {
-    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../dist")
-        .join(name);
-    assert!(
-        p.is_file(),
-        "{} not found: run `cargo run --release -p build-fmu` first",
-        p.display()
-    );
-    p
-}
 
 /// The row of `t` (the recorded grid point nearest it) and the named columns' values.
 fn at(run: &Trajectory, t: f64, columns: &[&str]) -> Vec<f64> {
@@ -40,7 +29,7 @@ fn at(run: &Trajectory, t: f64, columns: &[&str]) -> Vec<f64> {
 
 #[test]
 fn the_newton_coupled_pair_flies_the_default_experiment_within_the_tolerance() {
-    let (controller, plant) = (dist("HeliController.fmu"), dist("HeliPlant.fmu"));
+    let (controller, plant) = (fmu_path("HeliController"), fmu_path("HeliPlant"));
     let pair = Pair::load(&controller, &plant, CS).unwrap();
     let mut newton = Newton::new(&pair, 0.0, 60.0, 1e-3).unwrap();
     let mut run = newton.trajectory();
