@@ -32,6 +32,7 @@ from .connections import Side
 from .coupling import CONTROLLER, PLANT, Coupling, CouplingPlan, input_derivative_call, rates_call
 from .errors import RunnerError
 from .fmi import FmiVersion, FmuInstance, Interface
+from .fmu_log import problems_during
 from .instances import instance_pair
 from .intermediate import IntermediateCallback, IntermediateInputs, Intermediates
 from .parameters import apply_assignments
@@ -203,24 +204,26 @@ def initialize(
 ) -> Coupling:
     """The experiment, parameters, initialization mode with one exchange, exit
     initialization; the coupling of `plan` (by default `setup`'s without
-    derivatives)."""
-    for instance in (ctrl, plant):
-        instance.setup_experiment(tolerance, start, stop)
-    apply_assignments(ctrl, [a for a in setup.assignments if a.role == "controller"])
-    apply_assignments(plant, [a for a in setup.assignments if a.role == "plant"])
-    coupling = Coupling(plan or CouplingPlan.of(setup), (ctrl, plant))
-    try:
-        ctrl.enter_initialization_mode()
-        plant.enter_initialization_mode()
-        # the controller initialises its filter/adaptive states from its inputs:
-        # give it the plant's initial outputs before leaving initialization mode
-        coupling.exchange()
-        ctrl.exit_initialization_mode()
-        plant.exit_initialization_mode()
-    except RunnerError:
-        raise
-    except Exception as e:  # an FMU refused (fmpy raises FMICallException; the FMU logged why)
-        raise RunnerError(f"initialization failed at t = {start:g} s: {e}") from e
+    derivatives). An FMU that refuses is a RunnerError with the FMU's own
+    reason (else the call that failed)."""
+    with problems_during() as said:
+        try:
+            for instance in (ctrl, plant):
+                instance.setup_experiment(tolerance, start, stop)
+            apply_assignments(ctrl, [a for a in setup.assignments if a.role == "controller"])
+            apply_assignments(plant, [a for a in setup.assignments if a.role == "plant"])
+            coupling = Coupling(plan or CouplingPlan.of(setup), (ctrl, plant))
+            ctrl.enter_initialization_mode()
+            plant.enter_initialization_mode()
+            # the controller initialises its filter/adaptive states from its inputs:
+            # give it the plant's initial outputs before leaving initialization mode
+            coupling.exchange()
+            ctrl.exit_initialization_mode()
+            plant.exit_initialization_mode()
+        except RunnerError:  # says what failed already; a refused value keeps its exit code
+            raise
+        except Exception as e:  # an FMU refused (fmpy raises FMICallException; the FMU logged why)
+            raise RunnerError(f"initialization failed at t = {start:g} s: {said[-1] if said else e}") from e
     return coupling
 
 
@@ -250,12 +253,7 @@ class FmpySteps:
             if transfer.intermediate:
                 target = instances[transfer.target]
                 answerer = intermediate[transfer.target]
-                if not isinstance(answerer, IntermediateInputs):
-                    raise RunnerError(
-                        f"input extrapolation of order {transfer.order}: for the fmpy master the FMI 3.0 "
-                        f"{target.role} must be instantiated with the Python intermediate-update callback "
-                        "(cosim.intermediate_inputs)"
-                    )
+                assert isinstance(answerer, IntermediateInputs), "CsLoop checks the callbacks"
                 rates, read = rates_call(transfer, instances)
                 answerer.bind(transfer.order, coupling.inputs(transfer.target), target, rates, read)
                 self.answerers[transfer.target] = answerer
@@ -321,8 +319,8 @@ class CsLoop:
     ):
         e = experiment
         self.grid = TimeGrid.make(e.start, e.stop, e.step, e.output_interval)
-        self.input_derivatives = order = input_derivative_order(setup, e.input_derivatives)
-        self.plant_input_derivatives = plant_order = plant_input_derivative_order(
+        order = input_derivative_order(setup, e.input_derivatives)
+        plant_order = plant_input_derivative_order(
             setup, e.plant_input_derivatives, controller_order=order
         )
         plan = CouplingPlan.of(setup, order, plant_order)
@@ -334,12 +332,13 @@ class CsLoop:
             transfer = plan.intermediate(target)
             if transfer is None:
                 continue
-            given = intermediate[target]
-            kind = "native " if e.master is Master.NATIVE else ""
-            if given is None or (e.master is Master.NATIVE and not isinstance(given, NativeIntermediate)):
+            native = e.master is Master.NATIVE
+            expected = NativeIntermediate if native else IntermediateInputs
+            if not isinstance(intermediate[target], expected):
                 raise RunnerError(
-                    f"input extrapolation of order {transfer.order}: the FMI 3.0 {instance.role} must be "
-                    f"instantiated with the {kind}intermediate-update callback (cosim.intermediate_inputs)"
+                    f"input extrapolation of order {transfer.order}: for the {e.master.value} master the FMI 3.0 "
+                    f"{instance.role} must be instantiated with the {'native ' if native else ''}"
+                    "intermediate-update callback (cosim.intermediate_inputs)"
                 )
         coupling = initialize(ctrl, plant, setup, e.start, self.grid.stop, plan=plan)
         self.rec = Recorder(setup.names, self.grid.n_records)

@@ -24,7 +24,6 @@ from .cosim import Master, experiment_times, initialize
 from .coupling import Coupling
 from .errors import RunnerError
 from .fmi import DiscreteStates, FmuInstance, Interface
-from .fmu_log import problems_during
 from .instances import instance_pair
 from .progress import Progress
 from .recorder import Recorder
@@ -194,14 +193,7 @@ def me_instances(
     if max_step is None or not max_step > 0:
         max_step = math.inf
 
-    with problems_during() as said:
-        try:
-            coupling = initialize(ctrl, plant, setup, start, stop, tolerance=rtol)
-        except RunnerError:  # says what failed already; a refused value keeps its exit code
-            raise
-        except Exception as e:  # the FMU's own reason, else the call that failed
-            why = said[-1] if said else e
-            raise RunnerError(f"model exchange failed in initialisation at t = {start:.6g} s: {why}") from e
+    coupling = initialize(ctrl, plant, setup, start, stop, tolerance=rtol)
     loop = Loop(ctrl, plant, setup, coupling, master)
     if loop.n == 0:
         raise RunnerError("neither FMU has continuous states; use --interface co-simulation")
