@@ -53,7 +53,7 @@ from heli_cosim.cosim import (
     intermediate_inputs,
     plant_input_derivative_order,
 )
-from heli_cosim.fmi import FmiVersion, FmuInstance, Interface
+from heli_cosim.fmi import FmuInstance, Interface
 from heli_cosim.instances import instance_pair
 from heli_cosim.setup import Setup, prepare
 
@@ -61,15 +61,6 @@ ROOT = Path(__file__).resolve().parent.parent
 FMI2 = (str(ROOT / "dist/HeliController.fmu"), str(ROOT / "dist/HeliPlant.fmu"))
 FMI3 = (str(ROOT / "dist/fmi3/HeliController.fmu"), str(ROOT / "dist/fmi3/HeliPlant.fmu"))
 FLOOR = ROOT / "target/release/examples/cosim_floor"
-#: the functions the loop calls every step, by FMI version
-HOT = {
-    FmiVersion.FMI2: (
-        "fmi2GetReal", "fmi2SetReal", "fmi2DoStep", "fmi2GetRealOutputDerivatives", "fmi2SetRealInputDerivatives"
-    ),
-    FmiVersion.FMI3: (
-        "fmi3GetFloat64", "fmi3SetFloat64", "fmi3DoStep", "fmi3GetOutputDerivatives", "fmi3GetDirectionalDerivative"
-    ),
-}
 SLICE = 250  # steps
 #: (label, controller input derivatives, plant input derivatives)
 COUPLINGS = (("held", 0, 0), ("controller's inputs", 1, 0), ("both ways (the default)", 1, 1))
@@ -91,10 +82,13 @@ class ReturnsAtOnce:
         self.address = ctypes.addressof(ctypes.c_char.from_buffer(self.page))
 
     def stand_in_for(self, instance: FmuInstance) -> None:
-        """Point the hot FMI functions of an instance's fmpy FMU2Slave / FMU3Slave at
-        this function, with the same prototypes (both masters call through `_functions`)."""
+        """Point the FMI functions the loop calls of an instance's fmpy FMU2Slave /
+        FMU3Slave (those the native master takes, `c_functions`) at this
+        function, with the same prototypes (both masters call through `_functions`)."""
         fmu = instance.fmu
-        for name in HOT[instance.version]:
+        taken = instance.c_functions()
+        assert taken is not None, "an fmpy instance"
+        for name in taken[1]:
             real = fmu._functions[name]
             null = ctypes.CFUNCTYPE(real.restype, *real.argtypes)(self.address)
             null.argnames = real.argnames  # type: ignore[attr-defined]  # fmpy logs calls with it

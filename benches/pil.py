@@ -17,6 +17,7 @@ import statistics
 import tempfile
 from pathlib import Path
 
+from heli_cosim.cli.pil import FIRMWARE, INSN_COUNTER, PARAMS_TOOL
 from heli_cosim.cli.pil import main as heli_pil
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -26,9 +27,8 @@ ACTUATORS = ("T_m", "T_t", "a_s", "b_s")
 def fly(parameter_set: str, stop: float, out: Path) -> dict:
     code = heli_pil([
         "--ssp", str(ROOT / "dist/HeliClosedLoop.ssp"), "--parameter-set", parameter_set,
-        "--firmware", str(ROOT / "heli-firmware/target/thumbv7em-none-eabihf/release/heli-firmware"),
-        "--insn-counter", str(ROOT / "target/release/libpil_insn_count.so"),
-        "--pil-params", str(ROOT / "target/release/pil-params"),
+        "--firmware", str(ROOT / FIRMWARE), "--insn-counter", str(ROOT / INSN_COUNTER),
+        "--pil-params", str(ROOT / PARAMS_TOOL),
         "--stop-time", str(stop), "--no-plots", "--quiet", "--out", str(out),
     ])
     if code != 0:

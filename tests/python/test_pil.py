@@ -22,11 +22,12 @@ import pytest
 
 from heli_cosim.agreement import agreement
 from heli_cosim.cli.cosim import main as heli_cosim
+from heli_cosim.cli.pil import FIRMWARE, INSN_COUNTER, PARAMS_TOOL
 from heli_cosim.cli.pil import main as heli_pil
 from heli_cosim.pil.bound import transcendental_bound
 
 BUILD = "run scripts/build-firmware.sh first"
-FIRMWARE = Path("heli-firmware/target/thumbv7em-none-eabihf/release")
+RELEASE = Path(FIRMWARE).parent  # the firmware and its test boards (examples/)
 ACTUATORS = ("T_m", "T_t", "a_s", "b_s")
 
 
@@ -34,9 +35,9 @@ ACTUATORS = ("T_m", "T_t", "a_s", "b_s")
 def pil_tools(repo_root) -> dict[str, str]:
     """heli-pil's options for the firmware, the counter and pil-params as scripts/build-firmware.sh leaves them."""
     tools = {
-        "--firmware": repo_root / FIRMWARE / "heli-firmware",
-        "--insn-counter": repo_root / "target/release/libpil_insn_count.so",
-        "--pil-params": repo_root / "target/release/pil-params",
+        "--firmware": repo_root / FIRMWARE,
+        "--insn-counter": repo_root / INSN_COUNTER,
+        "--pil-params": repo_root / PARAMS_TOOL,
     }
     for path in tools.values():
         if not path.is_file():
@@ -153,7 +154,7 @@ def fail_pil(tools, controller_fmu, plant_fmu, tmp_path, capsys, *args: str) -> 
 
 def test_a_board_that_panics_ends_the_run_with_its_message(pil_tools, controller_fmu, plant_fmu, tmp_path, capsys,
                                                            repo_root):
-    board = str(repo_root / FIRMWARE / "examples" / "panics")
+    board = str(repo_root / RELEASE / "examples" / "panics")
     code, err, _ = fail_pil(pil_tools, controller_fmu, plant_fmu, tmp_path, capsys, "--firmware", board,
                             "--insn-counter", "none")
     assert code == 1
@@ -163,7 +164,7 @@ def test_a_board_that_panics_ends_the_run_with_its_message(pil_tools, controller
 
 def test_a_board_that_stops_answering_is_given_up(pil_tools, controller_fmu, plant_fmu, tmp_path, capsys,
                                                   repo_root):
-    board = str(repo_root / FIRMWARE / "examples" / "hangs")
+    board = str(repo_root / RELEASE / "examples" / "hangs")
     code, err, took = fail_pil(pil_tools, controller_fmu, plant_fmu, tmp_path, capsys, "--firmware", board,
                                "--insn-counter", "none", "--board-timeout", "0.5")
     assert code == 1

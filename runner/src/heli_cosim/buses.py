@@ -99,8 +99,3 @@ class Measured:
             parts.append(tuple(members[k : k + n]))
             k += n
         return cls(*parts)
-
-    @property
-    def members(self) -> tuple[str, ...]:
-        """Every member, in bus order."""
-        return self.position + self.velocity + self.rotation + self.rate

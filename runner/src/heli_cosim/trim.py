@@ -49,10 +49,6 @@ class PlantInterface:
     #: the command -> its unit
     units: dict[str, str]
 
-    @property
-    def body_states(self) -> tuple[str, ...]:
-        return self.position + self.velocity + QUATERNION + self.rate
-
 
 class TrimError(RunnerError):
     """No trim: the equations have no solution the plant can reach."""

@@ -29,8 +29,6 @@ if TYPE_CHECKING:
 FIRMWARE = "heli-firmware/target/thumbv7em-none-eabihf/release/heli-firmware"
 INSN_COUNTER = "target/release/libpil_insn_count.so"
 PARAMS_TOOL = "target/release/pil-params"
-#: the outputs a plant acts on: those the shadow's bound is stated for
-ACTUATORS = ("T_m", "T_t", "a_s", "b_s")
 
 
 def build_parser() -> argparse.ArgumentParser:
