@@ -312,7 +312,7 @@ def test_a_broken_run_is_a_row_with_its_reason(cluster, controller_fmu, hifi_fmu
     # gusts of 40 m/s: the attitude loop is driven to ||e_R|| -> 1
     gusty = by[(40.0, 1.0)]
     assert gusty["status"] == "broken"
-    assert gusty["e_R_peak_after_1s"] >= 0.9  # its metrics are kept, and its reason names them
+    assert gusty["e_R_peak_after_1s"] >= 0.99  # its metrics are kept, and its reason names them
     assert gusty["message"] == f"e_R_peak_after_1s = {gusty['e_R_peak_after_1s']:.6g} >= 0.9 (limit)"
     # a gust correlation time of 0: the FMU refuses it, and its message is the row's
     for sigma in (0.0, 40.0):
