@@ -16,7 +16,7 @@ use std::cell::{Cell, RefCell};
 use std::ptr;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use crate::instance::{all_finite, same_refs};
+use crate::arrays::{all_finite, same_refs};
 use crate::logging::Logger;
 use crate::model::{InputSource, Model, ModelError};
 use crate::status::{Status, ERROR, OK};

@@ -7,6 +7,7 @@
 #![deny(unsafe_op_in_unsafe_fn)]
 #![warn(clippy::undocumented_unsafe_blocks)]
 
+mod arrays;
 pub mod const_str;
 #[allow(unsafe_code, clippy::missing_safety_doc)]
 pub mod entry;

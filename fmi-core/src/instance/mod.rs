@@ -13,6 +13,7 @@ pub use values::Derivative;
 
 use std::fmt;
 
+use crate::arrays::same_refs;
 use crate::intermediate::IntermediateLink;
 use crate::logging::{Category, Logger};
 use crate::machine::{Allowed, FmuType, State};
@@ -28,20 +29,6 @@ pub fn time_eps(t: f64) -> f64 {
 
 /// The longest value-reference array [`CheckedRefs`] remembers.
 pub const CHECKED_REFS_MAX: usize = 32;
-
-/// Whether two arrays of value references are the same. Without early exit
-/// (a few dozen elements): compiles to vector compares instead of a call to
-/// memcmp.
-#[inline(always)]
-pub(crate) fn same_refs(a: &[ValueReference], b: &[ValueReference]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).fold(true, |same, (x, y)| same & (x == y))
-}
-
-/// Whether every value is finite (no early exit either).
-#[inline(always)]
-pub(crate) fn all_finite(values: &[f64]) -> bool {
-    values.iter().fold(true, |ok, x| ok & x.is_finite())
-}
 
 /// The value-reference array of the last call of one kind that passed the
 /// layer's per-element checks of everything that depends on its arrays

@@ -2,13 +2,14 @@
 //! per-element checks of the layer, skipped for the array that last passed
 //! them.
 
+use crate::arrays::all_finite;
 use crate::machine::FmuType;
 use crate::model::{Model, ModelError};
 use crate::status::{Status, OK};
 use crate::table;
 use crate::variable::{Causality, ValueReference, VarType, Variable};
 
-use super::{all_finite, Instance};
+use super::Instance;
 
 /// Which derivative a request asks for.
 #[derive(Clone, Copy, PartialEq, Eq)]
