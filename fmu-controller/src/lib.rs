@@ -5,6 +5,7 @@
 //! `heli::Controller`; the FMI layers do the rest.
 
 use fmi_core::instance::time_eps;
+use std::borrow::Cow;
 use std::cell::RefCell;
 
 use fmi_core::DependencyKind::{self, Constant, Fixed};
@@ -426,6 +427,16 @@ impl ControllerModel {
             .and_then(ControlOutput::first_stage)
     }
 
+    /// The controller as a step from here runs it: itself once its filter
+    /// is armed (after the first step), else an armed copy.
+    fn stepping(&self, u: &Inputs) -> Cow<'_, Controller> {
+        if self.controller.filter_armed {
+            Cow::Borrowed(&self.controller)
+        } else {
+            Cow::Owned(self.controller.armed(self.time, &u.meas, &u.external))
+        }
+    }
+
     /// The controller anew from the parameters at this FMU's time (out of
     /// line: once a run).
     #[cold]
@@ -820,9 +831,8 @@ impl Model for ControllerModel {
         )?;
         let along = ControllerState::from_vector(&dx);
         let law = if dx.iter().any(|&x| x != 0.0) {
-            let u = inputs_of(&self.inputs);
-            let armed = self.controller.armed(self.time, &u.meas, &u.external);
-            self.law_along(&armed, 0.0, &along, &du)?
+            let stepping = self.stepping(&inputs_of(&self.inputs));
+            self.law_along(&stepping, 0.0, &along, &du)?
         } else {
             self.law_along(&self.controller, 0.0, &along, &du)?
         };
@@ -845,38 +855,30 @@ impl Model for ControllerModel {
         debug_assert!(orders.iter().all(|&k| k == 1));
         self.sync_params()?;
         let u = inputs_of(&self.inputs);
-        // The controller as a step from here runs it: itself once its
-        // filter is armed (after the first step), else an armed copy.
-        let armed;
-        let stepping = if self.controller.filter_armed {
-            &self.controller
-        } else {
-            armed = self.controller.armed(self.time, &u.meas, &u.external);
-            &armed
-        };
-        // The outputs read at this point hold the rate, as for a step.
-        let computed = if self.controller.filter_armed {
-            self.first_stage()
-        } else {
-            None
-        };
+        let stepping = self.stepping(&u);
+        // Once the filter is armed, the outputs read at this point hold the
+        // rate, as for a step.
+        let computed = self
+            .controller
+            .filter_armed
+            .then(|| self.first_stage())
+            .flatten();
         let rate = match computed {
             Some(rate) => *rate,
             None => stepping
                 .state_rate(self.time, &stepping.state, &u.meas, &u.external)
                 .map_err(ModelError::from_display)?,
         };
-        let held = self.law_along(stepping, 1.0, &rate, &[0.0; inputs::COUNT])?;
+        let held = self.law_along(&stepping, 1.0, &rate, &[0.0; inputs::COUNT])?;
         read_dual_parts(&held, vrs, out)?;
         if self.extrapolating {
             let still = ControllerState::default();
             let inputs_moving =
                 self.law_along(&self.controller, 0.0, &still, &self.input_rates[0])?;
-            let mut along = [0.0; outputs::ROWS.len()];
-            let along = &mut along[..vrs.len()];
-            read_dual_parts(&inputs_moving, vrs, along)?;
-            for (o, d) in out.iter_mut().zip(along.iter()) {
-                *o += d;
+            // A request may name an output more than once: no buffer sized
+            // by the outputs' count.
+            for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+                *o += dual_part(&inputs_moving, vr)?;
             }
         }
         Ok(())
@@ -895,12 +897,17 @@ fn read_dual_parts(
     out: &mut [f64],
 ) -> Result<(), ModelError> {
     for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
-        let y = outputs::get(law, vr)
-            .or_else(|| derivatives::get(&law.state_rate, vr))
-            .ok_or_else(|| ModelError::unknown(ControllerModel::INFO.model_identifier, vr))?;
-        *o = y.eps;
+        *o = dual_part(law, vr)?;
     }
     Ok(())
+}
+
+/// The dual part of the output or state derivative `vr` of `law`.
+fn dual_part(law: &ControlOutput<Dual64>, vr: ValueReference) -> Result<f64, ModelError> {
+    outputs::get(law, vr)
+        .or_else(|| derivatives::get(&law.state_rate, vr))
+        .map(|y| y.eps)
+        .ok_or_else(|| ModelError::unknown(ControllerModel::INFO.model_identifier, vr))
 }
 
 fmi2::export_fmu!(ControllerModel);

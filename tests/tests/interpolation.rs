@@ -212,6 +212,33 @@ fn input_derivatives_move_the_controllers_inputs_over_one_step_only() {
 }
 
 #[test]
+fn the_controllers_output_derivatives_answer_any_request_of_its_outputs() {
+    // A value reference may stand more than once in a request, so a request
+    // may be longer than the outputs are many; with input derivatives set,
+    // each answer is still the one asked alone.
+    let fmu = controller(Version::Fmi2);
+    let inst = hovering(&fmu);
+    let (vrs, values) = rates();
+    assert_eq!(inst.set_input_derivatives(&vrs, &[1; 18], &values), OK);
+    let actuators = [200, 201, 202, 203];
+    let mut alone = [f64::NAN; 4];
+    assert_eq!(
+        inst.get_output_derivatives(&actuators, &[1; 4], &mut alone),
+        OK
+    );
+    let repeated: Vec<u32> = actuators.iter().copied().cycle().take(40).collect();
+    let mut answers = vec![f64::NAN; repeated.len()];
+    assert_eq!(
+        inst.get_output_derivatives(&repeated, &vec![1; repeated.len()], &mut answers),
+        OK
+    );
+    for (k, answer) in answers.iter().enumerate() {
+        assert_eq!(answer.to_bits(), alone[k % 4].to_bits(), "answer {k}");
+    }
+    assert_eq!(inst.do_step(0.0, 0.01), OK);
+}
+
+#[test]
 fn input_derivative_misuse_is_an_error_with_a_message_and_changes_nothing() {
     let fmu = controller(Version::Fmi2);
     let inst = hovering(&fmu);
