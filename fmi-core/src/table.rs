@@ -283,6 +283,25 @@ pub const fn state_value_references<const N: usize>(vars: &[Variable]) -> [Value
     out
 }
 
+/// The value references of the Real inputs, in table order, at compile
+/// time: the first `.1` entries of `.0`. More than `CAP` of them is a
+/// compile error.
+pub const fn real_input_value_references<const CAP: usize>(
+    vars: &[Variable],
+) -> ([ValueReference; CAP], usize) {
+    let mut out = [0; CAP];
+    let (mut k, mut i) = (0, 0);
+    while i < vars.len() {
+        let v = &vars[i];
+        if matches!(v.causality, Causality::Input) && matches!(v.var_type, VarType::Real) {
+            out[k] = v.value_reference; // out of bounds past CAP: a compile error
+            k += 1;
+        }
+        i += 1;
+    }
+    (out, k)
+}
+
 /// The value references of the derivative rows, in their order (that of
 /// the state vector), at compile time; `N` must be their number.
 pub const fn derivative_value_references<const N: usize>(vars: &[Variable]) -> [ValueReference; N] {
@@ -523,6 +542,18 @@ mod tests {
             .map(|v| v.name)
             .collect();
         assert_eq!(states, ["x", "v"]);
+    }
+
+    #[test]
+    fn the_real_inputs_at_compile_time_are_the_tables_in_its_order() {
+        const REAL_INPUTS: ([ValueReference; 8], usize) = real_input_value_references(VARIABLES);
+        let expected: Vec<ValueReference> = VARIABLES
+            .iter()
+            .filter(|v| v.causality == Causality::Input && v.var_type == VarType::Real)
+            .map(|v| v.value_reference)
+            .collect();
+        assert!(!expected.is_empty());
+        assert_eq!(&REAL_INPUTS.0[..REAL_INPUTS.1], expected.as_slice());
     }
 
     #[test]

@@ -9,8 +9,8 @@
 use std::cell::OnceCell;
 
 use fmi_core::{
-    spread_seed, Causality, DefaultExperiment, InputSource, Model, ModelError, ModelInfo,
-    ValueReference, VarType, Variable,
+    spread_seed, DefaultExperiment, InputSource, Model, ModelError, ModelInfo, ValueReference,
+    Variable,
 };
 use heli::integrator::time_eps;
 use heli::plant::{Coordinates, Physics, PlantState, StageInputs};
@@ -183,6 +183,11 @@ impl<F: PlantFmu<N>, const N: usize> PlantModel<F, N> {
     pub const STATES: [ValueReference; N] =
         fmi_core::table::state_value_references(F::INFO.variables);
 
+    /// The value references of the Real inputs (those the extrapolation
+    /// moves), resolved once at compile time.
+    const REAL_INPUTS: ([ValueReference; 16], usize) =
+        fmi_core::table::real_input_value_references(F::INFO.variables);
+
     /// Whether the parameters are consistent.
     fn validate_params(&self) -> Result<(), ModelError> {
         F::Physics::validate(&self.params).map_err(ModelError::from_display)?;
@@ -238,7 +243,8 @@ impl<F: PlantFmu<N>, const N: usize> PlantModel<F, N> {
     fn extrapolated(u0: &Inputs<F, N>, rates: &[Inputs<F, N>; 2], s: f64, u: &mut Inputs<F, N>) {
         let half_s2 = 0.5 * s * s;
         let (mut x0, [mut d1, mut d2]) = (*u0, *rates);
-        for vr in real_inputs(F::INFO.variables) {
+        let (real_inputs, n) = &Self::REAL_INPUTS;
+        for &vr in &real_inputs[..*n] {
             let slots = (
                 Self::input_slot(&mut x0, vr),
                 Self::input_slot(&mut d1, vr),
@@ -515,13 +521,6 @@ where
         }
         Ok(())
     }
-}
-
-/// The value references of the Real inputs of `vars`.
-fn real_inputs(vars: &'static [Variable]) -> impl Iterator<Item = ValueReference> {
-    vars.iter()
-        .filter(|v| v.causality == Causality::Input && v.var_type == VarType::Real)
-        .map(|v| v.value_reference)
 }
 
 /// The inputs at the RK4 stage times of a step, for a plant with the
