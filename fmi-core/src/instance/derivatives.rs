@@ -70,14 +70,13 @@ impl<M: Model> Instance<M> {
         if max == 0 {
             return self.error(format_args!("{f}: not supported ({ATTRIBUTE}=\"0\")"));
         }
-        if !self.checked_output_derivatives.holds_with(vrs, orders) {
-            if let Err(s) =
-                self.check_derivative_request(f, vrs, orders, Causality::Output, max, ATTRIBUTE)
-            {
-                return s;
-            }
-            self.checked_output_derivatives
-                .remember_with(vrs, orders, 0);
+        if let Err(s) = self.checked_once(
+            |i| &mut i.checked_output_derivatives,
+            vrs,
+            orders,
+            |i| i.check_derivative_request(f, vrs, orders, Causality::Output, max, ATTRIBUTE),
+        ) {
+            return s;
         }
         if let Err(e) = self.model.output_derivatives(vrs, orders, values) {
             return self.error(format_args!("{f}: {e}"));
@@ -110,13 +109,13 @@ impl<M: Model> Instance<M> {
             return self.error(format_args!("{f}: not supported ({ATTRIBUTE}=\"false\")"));
         }
         let limit = "the input derivative orders this FMU extrapolates with";
-        if !self.checked_input_derivatives.holds_with(vrs, orders) {
-            if let Err(s) =
-                self.check_derivative_request(f, vrs, orders, Causality::Input, max, limit)
-            {
-                return s;
-            }
-            self.checked_input_derivatives.remember_with(vrs, orders, 0);
+        if let Err(s) = self.checked_once(
+            |i| &mut i.checked_input_derivatives,
+            vrs,
+            orders,
+            |i| i.check_derivative_request(f, vrs, orders, Causality::Input, max, limit),
+        ) {
+            return s;
         }
         if let Some(i) = values.iter().position(|x| !x.is_finite()) {
             return self.error(format_args!(

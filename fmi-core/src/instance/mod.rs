@@ -172,6 +172,24 @@ impl<M: Model> Instance<M> {
         self.intermediate = Some(link).filter(|link| !link.is_empty());
     }
 
+    /// `check` of the arrays `vrs` and `with` unless the remembered pair of
+    /// `slot` is theirs; a pair that passes is remembered, so the next call
+    /// with the same arrays skips the per-reference checks.
+    #[inline(always)]
+    fn checked_once<K: Key>(
+        &mut self,
+        slot: fn(&mut Self) -> &mut CheckedRefs,
+        vrs: &[ValueReference],
+        with: &[K],
+        check: impl FnOnce(&Self) -> Result<(), Status>,
+    ) -> Result<(), Status> {
+        if !slot(self).holds_with(vrs, with) {
+            check(self)?;
+            slot(self).remember_with(vrs, with, 0);
+        }
+        Ok(())
+    }
+
     /// Declare the independent variable (time) under `vr`.
     pub fn declare_independent(&mut self, vr: ValueReference) {
         self.independent = Some(vr);

@@ -299,10 +299,12 @@ impl<M: Model> Instance<M> {
         knowns: &[ValueReference],
         seed: &[f64],
     ) -> Result<(), Status> {
-        if !self.checked_jacobian.holds_with(unknowns, knowns) {
-            self.check_jacobian_arrays(f, unknowns, knowns)?;
-            self.checked_jacobian.remember_with(unknowns, knowns, 0);
-        }
+        self.checked_once(
+            |i| &mut i.checked_jacobian,
+            unknowns,
+            knowns,
+            |i| i.check_jacobian_arrays(f, unknowns, knowns),
+        )?;
         if let Some(i) = seed.iter().position(|x| !x.is_finite()) {
             return Err(self.error(format_args!("{f}: seed {i} is not finite ({})", seed[i])));
         }
