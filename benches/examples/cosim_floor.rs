@@ -39,18 +39,8 @@ use std::time::{Duration, Instant};
 
 use benches::{controller_path, plant_path, Version};
 use fmi_master::intermediate::IntermediateUpdate;
-use fmi_master::model_description::variables;
 use fmi_master::raw::{RawFmu, RawInstance, CS, OK};
 use fmi_master::recorder::Recorder;
-
-/// The names of the variables of `causality` in the FMU's model description, in XML order.
-fn names(fmu: &RawFmu, causality: &str) -> Vec<String> {
-    variables(&fmu.xml)
-        .into_iter()
-        .filter(|v| v.causality == causality)
-        .map(|v| v.name)
-        .collect()
-}
 
 /// Panics unless the call returned OK.
 fn ok(status: fmi_master::raw::Status, what: &str) {
@@ -68,21 +58,9 @@ struct Link {
 }
 
 impl Link {
-    fn new(
-        source: &RawFmu,
-        source_outputs: &[String],
-        target: &RawFmu,
-        target_inputs: &[String],
-    ) -> Link {
-        let mut connected_at = Vec::new();
-        let mut inputs = Vec::new();
-        for name in target_inputs {
-            if let Some(i) = source_outputs.iter().position(|o| o == name) {
-                connected_at.push(i);
-                inputs.push(target.vr(name));
-            }
-        }
-        let outputs: Vec<u32> = source_outputs.iter().map(|n| source.vr(n)).collect();
+    fn new(source: &RawFmu, target: &RawFmu) -> Link {
+        let (inputs, connected_at, _) = target.connect_from(source);
+        let outputs = source.vrs("output");
         let connected = connected_at.iter().map(|&i| outputs[i]).collect();
         Link {
             all: vec![0.0; outputs.len()],
@@ -136,7 +114,6 @@ fn arg(args: &[String], name: &str, default: &str) -> String {
 struct Setup {
     ctl_fmu: RawFmu,
     plant_fmu: RawFmu,
-    names: [Vec<String>; 4],
     step: f64,
     n: u64,
     every: u64,
@@ -166,12 +143,11 @@ struct Floor<'a> {
 
 impl<'a> Floor<'a> {
     fn new(setup: &'a Setup, order: usize, plant_order: usize) -> Floor<'a> {
-        let [c_out, c_in, p_out, p_in] = &setup.names;
         let (ctl_fmu, plant_fmu) = (&setup.ctl_fmu, &setup.plant_fmu);
         let fmi3 = ctl_fmu.version_of_abi() == Version::Fmi3;
         let (intermediate, plant_intermediate) = (order == 1 && fmi3, plant_order == 1 && fmi3);
-        let mut to_ctl = Link::new(plant_fmu, p_out, ctl_fmu, c_in);
-        let mut to_plant = Link::new(ctl_fmu, c_out, plant_fmu, p_in);
+        let mut to_ctl = Link::new(plant_fmu, ctl_fmu);
+        let mut to_plant = Link::new(ctl_fmu, plant_fmu);
         let instantiate =
             |fmu: &'a RawFmu, name: &'static CStr, extrapolated: bool, required: &[u32]| {
                 if extrapolated {
@@ -349,17 +325,10 @@ fn main() {
             .expect("the FMU library loads (cargo run --release -p build-fmu)")
     };
     let (ctl_fmu, plant_fmu) = (load(&controller_path()), load(&plant_path()));
-    let names = [
-        names(&ctl_fmu, "output"),
-        names(&ctl_fmu, "input"),
-        names(&plant_fmu, "output"),
-        names(&plant_fmu, "input"),
-    ];
     let n = (stop / step).round() as u64;
     let setup = Setup {
         ctl_fmu,
         plant_fmu,
-        names,
         step,
         n,
         every,

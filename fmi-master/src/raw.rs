@@ -194,6 +194,30 @@ impl RawFmu {
             .collect()
     }
 
+    /// This FMU's inputs that outputs of `from` of the same name feed, as a
+    /// master connects by name: their value references, the index of each
+    /// one's source among `from`'s outputs (XML order), and the names of
+    /// the inputs nothing feeds.
+    pub fn connect_from(&self, from: &RawFmu) -> (Vec<u32>, Vec<usize>, Vec<String>) {
+        let outputs: Vec<&str> = from
+            .variables
+            .iter()
+            .filter(|v| v.causality == "output")
+            .map(|v| v.name.as_str())
+            .collect();
+        let (mut vrs, mut index, mut unconnected) = (Vec::new(), Vec::new(), Vec::new());
+        for input in self.variables.iter().filter(|v| v.causality == "input") {
+            match outputs.iter().position(|&o| o == input.name) {
+                Some(i) => {
+                    vrs.push(input.vr);
+                    index.push(i);
+                }
+                None => unconnected.push(input.name.clone()),
+            }
+        }
+        (vrs, index, unconnected)
+    }
+
     /// Value reference of the variable `name`.
     pub fn vr(&self, name: &str) -> u32 {
         self.variables

@@ -87,38 +87,16 @@ pub(crate) struct Coupling {
     pub(crate) up: Vec<f64>,
 }
 
-/// `(input vrs, index of the output feeding each)` of `to`'s inputs that
-/// `from` has an output of the same name for, and the names left over.
-fn connect(from: &RawFmu, to: &RawFmu) -> (Vec<u32>, Vec<usize>, Vec<String>) {
-    let outputs: Vec<&str> = from
-        .variables
-        .iter()
-        .filter(|v| v.causality == "output")
-        .map(|v| v.name.as_str())
-        .collect();
-    let (mut vrs, mut index, mut unconnected) = (Vec::new(), Vec::new(), Vec::new());
-    for input in to.variables.iter().filter(|v| v.causality == "input") {
-        match outputs.iter().position(|&o| o == input.name) {
-            Some(i) => {
-                vrs.push(input.vr);
-                index.push(i);
-            }
-            None => unconnected.push(input.name.clone()),
-        }
-    }
-    (vrs, index, unconnected)
-}
-
 impl Coupling {
     pub(crate) fn new(pair: &Pair) -> Result<Coupling, String> {
-        let (controller_inputs, from_plant, open) = connect(&pair.plant, &pair.controller);
+        let (controller_inputs, from_plant, open) = pair.controller.connect_from(&pair.plant);
         let missing: Vec<&String> = open.iter().filter(|n| !n.contains("_ref_")).collect();
         if !missing.is_empty() {
             return Err(format!(
                 "the plant has no output for the controller's {missing:?}"
             ));
         }
-        let (plant_inputs, from_controller, open) = connect(&pair.controller, &pair.plant);
+        let (plant_inputs, from_controller, open) = pair.plant.connect_from(&pair.controller);
         if let Some(a) = ACTUATORS.iter().find(|a| open.iter().any(|n| n == *a)) {
             return Err(format!("the controller has no output for the plant's {a}"));
         }
