@@ -13,7 +13,9 @@ use fmi_core::{
     spread_seed, DefaultExperiment, InputSource, Model, ModelError, ModelInfo, ModelMessage,
     ValueReference, Variable,
 };
-use heli::controller::{ControlOutput, ControllerState, ControllerVector, CONTROLLER_STATES};
+use heli::controller::{
+    signals, ControlOutput, ControllerState, ControllerVector, CONTROLLER_STATES,
+};
 use heli::sim::PAPER_SCENARIO as S;
 use heli::{Controller, ControllerParams, Dual64, Measurement, Real, RefPoint, ReferenceKind};
 use nalgebra::{Matrix3, Vector3};
@@ -210,7 +212,7 @@ fmi_core::variables! {
         210 "e_R_x" "" "attitude error e_R of (25), x" deps(ATTITUDE_ERROR) => out.e_r.x;
         211 "e_R_y" "" "attitude error e_R of (25), y" deps(ATTITUDE_ERROR) => out.e_r.y;
         212 "e_R_z" "" "attitude error e_R of (25), z" deps(ATTITUDE_ERROR) => out.e_r.z;
-        213 "e_R_norm" "" "||e_R||, below 1 when no singularity" deps(ATTITUDE_ERROR) => magnitude(&out.e_r);
+        213 "e_R_norm" "" "||e_R||, below 1 when no singularity" deps(ATTITUDE_ERROR) => signals::magnitude(&out.e_r);
         214 "sigma_hat_x" "m/s2" "adaptive bound estimate sigma_hat of (15), x" in "sigma_hat" init(&[]) => out.sigma_hat.x;
         215 "sigma_hat_y" "m/s2" "adaptive bound estimate sigma_hat of (15), y" in "sigma_hat" init(&[]) => out.sigma_hat.y;
         216 "sigma_hat_z" "m/s2" "adaptive bound estimate sigma_hat of (15), z" in "sigma_hat" init(&[]) => out.sigma_hat.z;
@@ -249,16 +251,6 @@ fmi_core::variables! {
     }
 }
 
-/// ‖v‖, whose derivative at v = 0 (undefined, |s| along any direction) is
-/// taken as 0: what a central difference gives, and no NaN.
-fn magnitude<T: Real>(v: &Vector3<T>) -> T {
-    if v.norm_squared().value() == 0.0 {
-        T::zero()
-    } else {
-        v.norm()
-    }
-}
-
 /// The table.
 pub const VARIABLES: &[Variable] = &fmi_core::table![
     parameters::ROWS,
@@ -270,6 +262,31 @@ pub const VARIABLES: &[Variable] = &fmi_core::table![
 ];
 /// The rows agree with the bus contract (compile time).
 const _: () = heli_bus::check(VARIABLES, heli_bus::Side::Controller);
+
+/// Whether the rows are named `names`, in that order.
+const fn named(rows: &[Variable], names: &[&str]) -> bool {
+    if rows.len() != names.len() {
+        return false;
+    }
+    let mut i = 0;
+    while i < rows.len() {
+        if !fmi_core::const_str::str_eq(rows[i].name, names[i]) {
+            return false;
+        }
+        i += 1;
+    }
+    true
+}
+/// The inputs and outputs are the law's signals the firmware exchanges, in
+/// their order (compile time).
+const _: () = assert!(
+    named(&inputs::ROWS, &signals::INPUT_NAMES),
+    "the inputs are not heli's signals::INPUT_NAMES"
+);
+const _: () = assert!(
+    named(&outputs::ROWS, &signals::OUTPUT_NAMES),
+    "the outputs are not heli's signals::OUTPUT_NAMES"
+);
 
 /// The value references of the continuous states, in state order.
 pub const STATES: [ValueReference; CONTROLLER_STATES] =
@@ -916,6 +933,38 @@ fmi3::export_fmu!(ControllerModel);
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_firmwares_signals_read_and_write_the_fields_these_rows_do() {
+        // Each input a value of its own, so a field read from another slot shows.
+        let values: InputValues = std::array::from_fn(|k| k as f64 + 1.0);
+        let u = inputs_of(&values);
+        assert_eq!(signals::measurement_of(&values), (u.meas, u.external));
+        // Each output field of a law's answer a value of its own.
+        let controller = Controller::new(ControllerParams::default(), 0.0).unwrap();
+        let meas = Measurement::default();
+        let mut out = controller
+            .evaluate(0.0, &meas, &RefPoint::default())
+            .unwrap();
+        let mut next = 0.0;
+        let mut fresh = || {
+            next += 1.0;
+            next
+        };
+        let mut fresh3 = || Vector3::new(fresh(), fresh(), fresh());
+        (out.reference.p, out.p_e, out.e_r) = (fresh3(), fresh3(), fresh3());
+        (out.sigma_hat, out.zeta_hat, out.u) = (fresh3(), fresh3(), fresh3());
+        (out.t_m, out.t_t, out.a_s, out.b_s) = (-1.0, -2.0, -3.0, -4.0);
+        let flat = signals::outputs_of(&out);
+        for (k, row) in outputs::ROWS.iter().enumerate() {
+            assert_eq!(
+                outputs::get(&out, row.value_reference),
+                Some(flat[k]),
+                "{}",
+                row.name
+            );
+        }
+    }
 
     #[test]
     fn each_input_row_has_a_field_of_its_own_at_its_index() {

@@ -20,6 +20,7 @@ mod attitude;
 mod command;
 mod filter;
 mod position;
+pub mod signals;
 mod stepping;
 #[cfg(test)]
 mod test_support;
