@@ -14,27 +14,24 @@
 //! an FNV-1a hash of the bits of all of them: two builds that print the
 //! same hash flew the same trajectory.
 
-use benches::{controller_path, plant_path, ClosedLoop, Fmu, Version, STEP};
+use benches::{arg, controller_path, plant_path, ClosedLoop, Fmu, Version, STEP};
+use fmi_core::hash::{fnv1a64, FNV_OFFSET};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let stop: f64 = args
-        .iter()
-        .position(|a| a == "--stop")
-        .and_then(|i| args.get(i + 1))
-        .map_or(60.0, |s| s.parse().expect("--stop <seconds>"));
+    let stop: f64 = arg(&args, "--stop", "60")
+        .parse()
+        .expect("--stop <seconds>");
     let controller = Fmu::load(&controller_path(), Version::Fmi2);
     let plant = Fmu::load(&plant_path(), Version::Fmi2);
     let mut lp = ClosedLoop::new(&controller, &plant, stop);
     let n = (stop / STEP).round() as u64;
     if args.iter().any(|a| a == "--hash") {
-        let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+        let mut hash = FNV_OFFSET;
         for _ in 0..n {
             lp.steps(1);
             for x in lp.position() {
-                for b in x.to_bits().to_le_bytes() {
-                    hash = (hash ^ u64::from(b)).wrapping_mul(0x100_0000_01b3);
-                }
+                hash = fnv1a64(hash, &x.to_bits().to_le_bytes());
             }
         }
         println!("{n} steps, positions hash {hash:016x}");

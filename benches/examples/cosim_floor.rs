@@ -37,7 +37,7 @@ use std::ffi::CStr;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use benches::{controller_path, plant_path, Version};
+use benches::{arg, controller_path, plant_path, Version};
 use fmi_master::intermediate::IntermediateUpdate;
 use fmi_master::raw::{RawFmu, RawInstance, CS, OK};
 use fmi_master::recorder::Recorder;
@@ -100,14 +100,6 @@ impl Link {
             "set",
         );
     }
-}
-
-fn arg(args: &[String], name: &str, default: &str) -> String {
-    args.iter()
-        .position(|a| a == name)
-        .and_then(|i| args.get(i + 1))
-        .cloned()
-        .unwrap_or_else(|| default.to_owned())
 }
 
 /// The two FMUs' libraries and the loop's settings.

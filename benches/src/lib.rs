@@ -6,6 +6,15 @@ use std::path::{Path, PathBuf};
 
 pub use fmi_master::master::*;
 
+/// The value after `name` in `args`, else `default` (the examples' flags).
+pub fn arg(args: &[String], name: &str, default: &str) -> String {
+    args.iter()
+        .position(|a| a == name)
+        .and_then(|i| args.get(i + 1))
+        .cloned()
+        .unwrap_or_else(|| default.to_owned())
+}
+
 /// `BENCH_QUICK=1` (or any non-empty value other than `0`): tiny runs for CI.
 pub fn quick() -> bool {
     std::env::var("BENCH_QUICK").is_ok_and(|v| !v.is_empty() && v != "0")
