@@ -55,6 +55,7 @@ from heli_cosim.cosim import (
 )
 from heli_cosim.fmi import FmuInstance, Interface
 from heli_cosim.instances import instance_pair
+from heli_cosim.native import functions as native_functions
 from heli_cosim.setup import Setup, prepare
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -86,7 +87,7 @@ class ReturnsAtOnce:
         FMU3Slave (those the native master takes, `c_functions`) at this
         function, with the same prototypes (both masters call through `_functions`)."""
         fmu = instance.fmu
-        taken = instance.c_functions()
+        taken = instance.c_functions(native_functions(instance))
         assert taken is not None, "an fmpy instance"
         for name in taken[1]:
             real = fmu._functions[name]

@@ -44,6 +44,9 @@ macro_rules! functions {
         }
 
         impl $table {
+            /// The C functions' names, as the FMU's binary exports them.
+            const SYMBOLS: &'static [&'static str] = &[$(stringify!($symbol),)*];
+
             /// The functions of `addresses` (symbol -> address); a missing
             /// one is None and fails when called.
             ///
@@ -126,6 +129,17 @@ macro_rules! call {
             None => Err(CallFailed { function: $name, status: MISSING }),
         }
     };
+}
+
+/// The names of the C functions the native master calls on an instance of
+/// FMI version `version` (2 or 3; None: another), for the runner to pass
+/// their addresses.
+pub fn symbols(version: u8) -> Option<&'static [&'static str]> {
+    match version {
+        2 => Some(Fns2::SYMBOLS),
+        3 => Some(Fns3::SYMBOLS),
+        _ => None,
+    }
 }
 
 impl Fmu {

@@ -25,6 +25,7 @@ use pyo3::buffer::PyBuffer;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 
 use coupling::{Delivery, Feedthrough, Link, Transfer};
 use cs_loop::{Grid, Loop, Stop, Table};
@@ -67,6 +68,12 @@ type TransferArg = (
     Option<(usize, Vec<u32>, Vec<u32>)>,
 );
 
+fn unsupported(version: u8) -> PyErr {
+    PyValueError::new_err(format!(
+        "FMI version {version}: the native master runs 2 and 3"
+    ))
+}
+
 fn fmus(args: Vec<FmuArg>) -> PyResult<[Fmu; 2]> {
     let made: Vec<Fmu> = args
         .into_iter()
@@ -74,11 +81,7 @@ fn fmus(args: Vec<FmuArg>) -> PyResult<[Fmu; 2]> {
             // SAFETY: the runner passes each instance's own handle and the
             // addresses of the functions fmpy loaded from its binary, and
             // keeps the instance alive and unfreed while this object lives.
-            unsafe { Fmu::new(version, component, &functions) }.ok_or_else(|| {
-                PyValueError::new_err(format!(
-                    "FMI version {version}: the native master runs 2 and 3"
-                ))
-            })
+            unsafe { Fmu::new(version, component, &functions) }.ok_or_else(|| unsupported(version))
         })
         .collect::<PyResult<_>>()?;
     made.try_into()
@@ -342,6 +345,17 @@ impl MeRhs {
     }
 }
 
+/// The names of the C functions the native master calls on an instance of
+/// FMI version `version` (2 or 3): those whose addresses `CsLoop` and `MeRhs`
+/// take.
+#[pyfunction]
+fn functions(py: Python<'_>, version: u8) -> PyResult<Bound<'_, PyTuple>> {
+    PyTuple::new(
+        py,
+        fmu::symbols(version).ok_or_else(|| unsupported(version))?,
+    )
+}
+
 /// The address of the native fmi3IntermediateUpdateCallback, for fmpy's
 /// FMU3Slave.instantiate(intermediateUpdate=...).
 #[pyfunction]
@@ -381,6 +395,7 @@ fn extrapolate(
 fn heli_cosim_native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<CsLoop>()?;
     m.add_class::<MeRhs>()?;
+    m.add_function(wrap_pyfunction!(functions, m)?)?;
     m.add_function(wrap_pyfunction!(intermediate_update_address, m)?)?;
     m.add_function(wrap_pyfunction!(extrapolate, m)?)?;
     m.add("CallError", m.py().get_type::<CallError>())?;

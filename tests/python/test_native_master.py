@@ -40,6 +40,7 @@ from heli_cosim.cosim import (
 from heli_cosim.errors import RunnerError
 from heli_cosim.fmi import Interface
 from heli_cosim.instances import Instance
+from heli_cosim.native import functions as native_functions
 from heli_cosim.setup import prepare
 
 HIFI_ON = ["--set", "plant.turb_sigma=1", "--set", "plant.turb_seed=7", "--set", "plant.noise_p=0.01",
@@ -146,7 +147,7 @@ class Traced:
         self._keep = []
         for instance in instances:
             functions = instance.fmu._functions
-            for name in instance.native_functions:
+            for name in native_functions(instance):
                 if name not in functions:
                     continue
                 real = functions[name]

@@ -165,6 +165,7 @@ class FmuInstance(Protocol):
 
     def free(self) -> None: ...
 
-    def c_functions(self) -> tuple[int, dict[str, int]] | None:
-        """The instance's handle and the addresses of its C functions, by FMI
-        name, for the native master (None: it has none, e.g. a test double)."""
+    def c_functions(self, names: Sequence[str]) -> tuple[int, dict[str, int]] | None:
+        """The instance's handle and the addresses of those of its C functions
+        `names` it has, by FMI name, for the native master (None: it has none,
+        e.g. a test double)."""

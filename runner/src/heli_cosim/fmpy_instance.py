@@ -35,8 +35,6 @@ class FmpyInstance:
     #: setter (None: the version has no input derivatives)
     c_derivatives: ClassVar[tuple[str, str | None]]
     list_derivatives: ClassVar[tuple[str, str | None]]
-    #: the C functions the native master calls (those of the interface instantiated)
-    native_functions: ClassVar[tuple[str, ...]]
 
     def __init__(self, fmu: FMU, role: str):
         self.fmu = fmu
@@ -51,15 +49,16 @@ class FmpyInstance:
         self.fmu.exitInitializationMode()
         self.initialized = True
 
-    def c_functions(self) -> tuple[int, dict[str, int]] | None:
-        """The instance's handle and the addresses of the C functions fmpy
-        calls it through (`_functions`, where the benchmark's stand-ins go
-        too), for the native master; None without them (a test double)."""
+    def c_functions(self, names: Sequence[str]) -> tuple[int, dict[str, int]] | None:
+        """The instance's handle and the addresses of those of the C functions
+        `names` fmpy calls it through (`_functions`, where the benchmark's
+        stand-ins go too), for the native master; None without them (a test
+        double)."""
         functions = getattr(self.fmu, "_functions", None)
         component = getattr(self.fmu, "component", None)
         if not isinstance(functions, dict) or not isinstance(component, int):
             return None
-        addresses = {name: cast(functions[name], c_void_p).value for name in self.native_functions if name in functions}
+        addresses = {name: cast(functions[name], c_void_p).value for name in names if name in functions}
         return component, {name: a for name, a in addresses.items() if a}
 
     def set_values(self, type_name: str, vrs: Sequence[int], values: Sequence[Any]) -> None:
@@ -183,10 +182,6 @@ class Fmi2Instance(FmpyInstance):
     list_real = ("getReal", "setReal")
     c_derivatives = ("fmi2GetRealOutputDerivatives", "fmi2SetRealInputDerivatives")
     list_derivatives = ("getRealOutputDerivatives", "setRealInputDerivatives")
-    native_functions = (
-        *c_real, "fmi2DoStep", *c_derivatives, "fmi2GetDirectionalDerivative", "fmi2SetTime",
-        "fmi2SetContinuousStates", "fmi2GetDerivatives",
-    )
 
     @classmethod
     def instantiate(
@@ -246,10 +241,6 @@ class Fmi3Instance(FmpyInstance):
     # FMI 3.0 has output derivatives but no input derivatives (no fmi3SetInputDerivatives)
     c_derivatives = ("fmi3GetOutputDerivatives", None)
     list_derivatives = ("getOutputDerivatives", None)
-    native_functions = (
-        *c_real, "fmi3DoStep", "fmi3GetOutputDerivatives", "fmi3GetDirectionalDerivative", "fmi3SetTime",
-        "fmi3SetContinuousStates", "fmi3GetContinuousStateDerivatives",
-    )
 
     def __init__(self, fmu: FMU, role: str):
         super().__init__(fmu, role)

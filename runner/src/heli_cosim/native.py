@@ -41,18 +41,27 @@ def module() -> ModuleType:
     return heli_cosim_native
 
 
+def _version(instance: FmuInstance) -> int:
+    return 2 if instance.version is FmiVersion.FMI2 else 3
+
+
+def functions(instance: FmuInstance) -> tuple[str, ...]:
+    """The C functions the native master calls on `instance` (the
+    extension's list for its FMI version)."""
+    return tuple(module().functions(_version(instance)))
+
+
 def _fmus(instances: Sequence[FmuInstance]) -> list[tuple[int, int, dict[str, int]]]:
     out = []
     for instance in instances:
-        functions = instance.c_functions()
-        if functions is None:
+        loaded = instance.c_functions(functions(instance))
+        if loaded is None:
             raise RunnerError(
                 f"the native master drives instances through the C functions fmpy loaded; the {instance.role} "
                 f"instance ({type(instance.fmu).__name__}) has none: fly the fmpy master",
                 about="master",
             )
-        version = 2 if instance.version is FmiVersion.FMI2 else 3
-        out.append((version, *functions))
+        out.append((_version(instance), *loaded))
     return out
 
 

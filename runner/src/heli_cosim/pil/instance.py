@@ -235,7 +235,7 @@ class BoardInstance:
         if self.shadow is not None:
             self.shadow.free()
 
-    def c_functions(self) -> tuple[int, dict[str, int]] | None:
+    def c_functions(self, names: Sequence[str]) -> tuple[int, dict[str, int]] | None:
         return None
 
     # -- what the board does not do -----------------------------------------------
