@@ -4,13 +4,13 @@ side is heli_cosim.native."""
 from typing import Any
 
 class CallError(Exception):
-    """args: (side or None, FMI function, status)."""
+    """args: (FMI function, status)."""
 
 class StepEnded(Exception):
     """args: (side, terminate, early_return, last_time, t, h)."""
 
 class CallbackError(Exception):
-    """args: (side, FMI function, status)."""
+    """args: (FMI function, status)."""
 
 FmuArg = tuple[int, int, dict[str, int]]
 LinkArg = tuple[int, int, list[int], list[int], list[int]]

@@ -24,12 +24,13 @@ impl Grid {
     }
 }
 
-/// Why a run stopped short, and at which instance (0 controller, 1 plant).
+/// Why a run stopped short.
 #[derive(Debug)]
 pub enum Stop {
     /// an FMI call returned a status above Warning
-    Call { side: usize, failed: CallFailed },
-    /// an FMI 3.0 doStep asked to terminate or returned early
+    Call(CallFailed),
+    /// an FMI 3.0 doStep of instance `side` (0 controller, 1 plant) asked
+    /// to terminate or returned early
     StepEnded {
         side: usize,
         end: StepEnd,
@@ -37,11 +38,7 @@ pub enum Stop {
         h: f64,
     },
     /// the FMU refused a set of its intermediate-update callback
-    Callback { side: usize, failed: CallFailed },
-}
-
-fn at(side: usize) -> impl Fn(CallFailed) -> Stop {
-    move |failed| Stop::Call { side, failed }
+    Callback(CallFailed),
 }
 
 /// The table the rows go to: `rows` × `columns` doubles, row by row.
@@ -86,13 +83,13 @@ impl Loop {
                 self.record(t);
             } else {
                 for link in &mut self.links {
-                    link.propagate(&self.fmus).map_err(at(link.source))?;
+                    link.propagate(&self.fmus).map_err(Stop::Call)?;
                 }
             }
             for transfer in &mut self.transfers {
                 transfer
                     .hand_over(t, &self.fmus, &self.links, &mut self.answerers)
-                    .map_err(at(transfer.source))?;
+                    .map_err(Stop::Call)?;
             }
             let h = grid.t(k + 1) - t;
             for side in 0..2 {
@@ -116,7 +113,7 @@ impl Loop {
 
     fn exchange(&mut self) -> Result<(), Stop> {
         for link in &mut self.links {
-            link.exchange(&self.fmus).map_err(at(link.source))?;
+            link.exchange(&self.fmus).map_err(Stop::Call)?;
         }
         Ok(())
     }
@@ -146,12 +143,12 @@ impl Loop {
             Some(answerer) => answerer.during(fmu, || fmu.do_step(t, h)),
             None => (fmu.do_step(t, h), None),
         };
-        let end = end.map_err(at(side))?;
+        let end = end.map_err(Stop::Call)?;
         if end.terminate || end.early_return {
             return Err(Stop::StepEnded { side, end, t, h });
         }
         match refused {
-            Some(failed) => Err(Stop::Callback { side, failed }),
+            Some(failed) => Err(Stop::Callback(failed)),
             None => Ok(()),
         }
     }

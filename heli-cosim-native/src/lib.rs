@@ -36,14 +36,14 @@ create_exception!(
     heli_cosim_native,
     CallError,
     PyException,
-    "An FMI call returned a status above Warning: args (side, function, status)."
+    "An FMI call returned a status above Warning: args (function, status)."
 );
 create_exception!(heli_cosim_native, StepEnded, PyException, "An FMI 3.0 doStep asked to terminate or returned early: args (side, terminate, early_return, last_time, t, h).");
 create_exception!(
     heli_cosim_native,
     CallbackError,
     PyException,
-    "The FMU refused a set in its intermediate-update callback: args (side, function, status)."
+    "The FMU refused a set in its intermediate-update callback: args (function, status)."
 );
 
 /// One instance as Python passes it: (FMI version 2 or 3, the instance's
@@ -116,13 +116,11 @@ fn attitude(at: Option<Vec<usize>>, n: usize) -> PyResult<Option<[usize; 9]>> {
 
 fn stop_error(stop: Stop) -> PyErr {
     match stop {
-        Stop::Call { side, failed } => CallError::new_err((side, failed.function, failed.status)),
+        Stop::Call(failed) => CallError::new_err((failed.function, failed.status)),
         Stop::StepEnded { side, end, t, h } => {
             StepEnded::new_err((side, end.terminate, end.early_return, end.last_time, t, h))
         }
-        Stop::Callback { side, failed } => {
-            CallbackError::new_err((side, failed.function, failed.status))
-        }
+        Stop::Callback(failed) => CallbackError::new_err((failed.function, failed.status)),
     }
 }
 
@@ -339,9 +337,7 @@ impl MeRhs {
         let (x, dx) = unsafe { (&*(px.as_ptr() as *const [f64]), &mut *pdx.as_ptr()) };
         self.inner
             .evaluate(t, x, dx)
-            .map_err(|CallFailed { function, status }| {
-                CallError::new_err((None::<usize>, function, status))
-            })
+            .map_err(|CallFailed { function, status }| CallError::new_err((function, status)))
     }
 }
 

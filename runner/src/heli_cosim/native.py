@@ -85,13 +85,13 @@ def raised(e: Exception, instances: Sequence[FmuInstance]) -> Exception:
 
     native = module()
     if isinstance(e, native.CallError):
-        _, function, status = e.args
+        function, status = e.args
         return FMICallException(function=function, status=status)
     if isinstance(e, native.StepEnded):
         side, terminate, early_return, last_time, t, h = e.args
         return step_ended(instances[side].role, t, h, terminate, early_return, last_time) or e
     if isinstance(e, native.CallbackError):
-        _, function, status = e.args
+        function, status = e.args
         return callback_failed(FMICallException(function=function, status=status))
     return e
 
