@@ -3,7 +3,6 @@
 //! [`Transfer`] of output derivatives in order, on the two instances
 //! (index 0 the controller, 1 the plant).
 
-use crate::extrapolation::Extrapolation;
 use crate::fmu::{Call, Fmu};
 use crate::intermediate::Answerer;
 
@@ -154,16 +153,6 @@ impl Transfer {
             delivery,
             feedthrough,
         }
-    }
-
-    /// The answerer this transfer feeds (an intermediate delivery), made
-    /// for its target's inputs.
-    pub fn answerer(&self, order: usize, attitude: Option<[usize; 9]>) -> Answerer {
-        let n = self.outputs.len() / order.max(1);
-        Answerer::new(
-            self.inputs[..n].to_vec(),
-            Extrapolation::new(n, order, attitude),
-        )
     }
 
     /// Read the rates at `t` and deliver them.

@@ -31,6 +31,7 @@ use coupling::{Delivery, Feedthrough, Link, Transfer};
 use cs_loop::{Grid, Loop, Stop, Table};
 use extrapolation::Extrapolation;
 use fmu::{CallFailed, Fmu};
+use intermediate::Answerer;
 
 create_exception!(
     heli_cosim_native,
@@ -136,14 +137,12 @@ struct CsLoop {
 #[pymethods]
 impl CsLoop {
     #[new]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         fmus_: Vec<FmuArg>,
         links_: Vec<LinkArg>,
         transfers: Vec<TransferArg>,
         grid: (f64, f64, u64, u64),
         table: &Bound<'_, PyAny>,
-        offsets: (usize, usize),
     ) -> PyResult<CsLoop> {
         let fmus = fmus(fmus_)?;
         let links = links(links_)?;
@@ -210,7 +209,9 @@ impl CsLoop {
                         "one intermediate transfer to an FMI 3.0 instance",
                     ));
                 }
-                answerers[target] = Some(transfer.answerer(order, attitude(at, inputs.len())?));
+                let n = inputs.len();
+                let extrapolation = Extrapolation::new(n, order, attitude(at, n)?);
+                answerers[target] = Some(Answerer::new(inputs, extrapolation));
             }
             made.push(transfer);
         }
@@ -232,10 +233,9 @@ impl CsLoop {
                 .map(|l| l.all.len())
                 .sum::<usize>()
         });
-        let offsets = [offsets.0, offsets.1];
-        if (0..2).any(|s| offsets[s] < 1 || offsets[s] + widths[s] > columns)
-            || (n_steps / every + 1) as usize > shape[0]
-        {
+        // a row: t, the controller's outputs, the plant's
+        let offsets = [1, 1 + widths[0]];
+        if offsets[1] + widths[1] > columns || (n_steps / every + 1) as usize > shape[0] {
             return Err(PyValueError::new_err(
                 "the table has too few rows or columns for the grid and the outputs",
             ));

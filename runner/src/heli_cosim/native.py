@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .coupling import CONTROLLER, CouplingPlan
+from .coupling import CouplingPlan
 from .errors import RunnerError
 from .fmi import FmiVersion, FmuInstance
 from .fmpy_instance import step_ended
@@ -114,15 +114,8 @@ class NativeSteps:
         self, instances: Sequence[FmuInstance], plan: CouplingPlan, grid: tuple[float, float, int, int], rec: Recorder
     ):
         self.instances, self.rec = instances, rec
-        controller_outputs = next(k.outputs for k in plan.links if k.source == CONTROLLER)
-        offsets = (1, 1 + len(controller_outputs))  # a row: t, the controller's outputs, the plant's
         self._loop = module().CsLoop(
-            _fmus(instances),
-            _links(plan),
-            [_transfer(plan, t) for t in plan.transfers],
-            grid,
-            rec.data,
-            offsets,
+            _fmus(instances), _links(plan), [_transfer(plan, t) for t in plan.transfers], grid, rec.data
         )
 
     @property
