@@ -16,6 +16,7 @@ from ..cosim import CsExperiment, Master, cosim_instances, experiment_times
 from ..errors import RunnerError
 from ..fmi import Interface
 from ..instances import Instance
+from ..parameters import value_with_overrides
 from ..pil.bound import transcendental_bound
 from .common import add_out, add_quiet, add_set, configure_logging, option, run, say_unless, show_warnings
 from .cosim import add_fmus, load_setup, write_run
@@ -152,8 +153,11 @@ def pil_figures(board: Board, ctrl: BoardInstance, setup: Setup, names: list[str
         }
     if ctrl.comparison is not None:
         shadow = ctrl.comparison.as_dict()
-        params = {n: float(v.start) for n, v in setup.controller.parameters.items() if v.start is not None}
-        params.update((a.var.name, float(a.value)) for a in setup.assignments if a.role == "controller")
+        params = {
+            n: float(value_with_overrides(setup.controller, n, setup.assignments))
+            for n, v in setup.controller.parameters.items()
+            if v.start is not None
+        }
         t_m = data[:, names.index("T_m")]
         limit = transcendental_bound(params, int(params["reference"]), stop, (float(t_m.min()), float(t_m.max())))
         shadow["bound"] = limit
