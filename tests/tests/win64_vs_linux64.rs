@@ -15,7 +15,8 @@ mod support;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use support::cross::{root, target_dir, Foreign};
+use support::cross::{target_dir, Foreign};
+use support::importer::workspace_root;
 
 /// The win64 master; panics when it is not there.
 fn win64_master() -> PathBuf {
@@ -31,7 +32,7 @@ fn win64_master() -> PathBuf {
 }
 
 fn under_wine(exe: &Path) -> Command {
-    let mut c = Command::new(root().join("scripts/wine-runner.sh"));
+    let mut c = Command::new(workspace_root().join("scripts/wine-runner.sh"));
     c.arg(exe);
     c
 }

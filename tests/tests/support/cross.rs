@@ -15,20 +15,15 @@ use std::process::Command;
 
 use tests::trajectory::{compare, Trajectory};
 
+use super::importer::{fmu_path, workspace_root};
+
 /// The agreement two platforms must reach, relative to each column's peak.
 pub const TOLERANCE: f64 = 1e-9;
 /// Agreement is required up to the mass drop; the run goes on to 60 s.
 pub const UNTIL: f64 = 30.0;
 
-pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("workspace root")
-        .to_path_buf()
-}
-
 pub fn target_dir() -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR").map_or(root().join("target"), PathBuf::from)
+    std::env::var_os("CARGO_TARGET_DIR").map_or(workspace_root().join("target"), PathBuf::from)
 }
 
 /// The other platform, and how its master is started.
@@ -63,16 +58,11 @@ impl Foreign {
     }
 
     fn archive(&self, name: &str) -> PathBuf {
-        let path = root()
-            .join("dist")
-            .join(self.archives)
-            .join(format!("{name}.fmu"));
-        assert!(
-            path.is_file(),
-            "{} not found: run `cargo run --release -p build-fmu` first",
-            path.display()
-        );
-        path
+        if self.archives.is_empty() {
+            fmu_path(name)
+        } else {
+            fmu_path(&format!("{}/{name}", self.archives))
+        }
     }
 
     fn arg(&self, side: Side, path: &Path) -> String {
