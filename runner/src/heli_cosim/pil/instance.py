@@ -192,10 +192,9 @@ class BoardInstance:
         try:
             tag, payload = self.board.request(TICK, bytes(self._request))
         except BoardError as e:
-            at = f"the step from t = {t:.6g} s" if step is not None else f"t = {self.time:.6g} s"
-            raise BoardError(f"{e} (at {at})") from None
+            raise BoardError(f"{e} (at {'the ' if step is not None else ''}{_tick_at(step is not None, t)})") from None
         if tag == FAIL:
-            at = f"step from t = {t:.6g} s" if step is not None else f"t = {self.time:.6g} s"
+            at = _tick_at(step is not None, t)
             raise RunnerError(f"the board's controller refused ({at}): {payload.decode('utf-8', 'replace')}")
         if tag != OUTPUTS or len(payload) != 8 * len(self.outputs):
             raise self.board.error(f"protocol error: the board answered a TICK with {tag!r}")
@@ -288,3 +287,8 @@ def _refuse(what: str) -> Callable[[], None]:
         raise RunnerError(f"controller: cannot {what}")
 
     return refuse
+
+
+def _tick_at(stepping: bool, t: float) -> str:
+    """Where a TICK failed: the step from `t`, or `t` itself (no step pending)."""
+    return f"step from t = {t:.6g} s" if stepping else f"t = {t:.6g} s"

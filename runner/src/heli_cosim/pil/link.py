@@ -113,10 +113,10 @@ class Board:
 
     # -- the frames ---------------------------------------------------------
 
-    def request(self, tag: bytes, payload: bytes = b"", timeout: float | None = None) -> tuple[bytes, bytes]:
-        """Send a request, return the reply's (tag, payload)."""
-        self._write(HEADER.pack(tag, len(payload)) + payload, timeout)
-        return self._receive(timeout)
+    def request(self, tag: bytes, payload: bytes = b"") -> tuple[bytes, bytes]:
+        """Send a request, return the reply's (tag, payload), each within `timeout`."""
+        self._write(HEADER.pack(tag, len(payload)) + payload)
+        return self._receive(self.timeout)
 
     def parameters(self, t0: float, block: bytes) -> None:
         """PARM: the controller at `t0` with the parameter block; FAIL is the controller's refusal."""
@@ -183,8 +183,8 @@ class Board:
                 raise self.error("the board did not open its link")
             time.sleep(0.005)
 
-    def _write(self, data: bytes, timeout: float | None) -> None:
-        seconds = self.timeout if timeout is None else timeout
+    def _write(self, data: bytes) -> None:
+        seconds = self.timeout
         deadline = time.monotonic() + seconds
         view = memoryview(data)
         while view:
@@ -198,8 +198,7 @@ class Board:
                 raise self.error("the board closed its link") from None
             self._wait(self.writer, select.POLLOUT, deadline, seconds)
 
-    def _receive(self, timeout: float | None) -> tuple[bytes, bytes]:
-        seconds = self.timeout if timeout is None else timeout
+    def _receive(self, seconds: float) -> tuple[bytes, bytes]:
         deadline = time.monotonic() + seconds
         header = self._read(HEADER.size, deadline, seconds)
         tag, length = HEADER.unpack(header)
