@@ -49,6 +49,7 @@ from heli_cosim.cosim import (
     CsExperiment,
     CsLoop,
     Master,
+    cs_plan,
     input_derivative_order,
     intermediate_inputs,
     plant_input_derivative_order,
@@ -118,16 +119,15 @@ class Flight:
         stand_in: ReturnsAtOnce | None = None,
     ):
         order, plant_order = orders
-        self.intermediate = intermediate_inputs(setup, order, master, plant_order)  # (controller's, plant's)
+        experiment = CsExperiment(0.0, stop, step, 0.01, order, master, plant_order)
+        plan = cs_plan(setup, experiment)
+        self.intermediate = intermediate_inputs(plan, master)  # (controller's, plant's)
         self._pair = instance_pair(setup, Interface.CO_SIMULATION, False, self.intermediate)
         self.ctrl, self.plant = self._pair.__enter__()
         if stand_in is not None:
             stand_in.stand_in_for(self.ctrl)
             stand_in.stand_in_for(self.plant)
-        self.loop = CsLoop(
-            self.ctrl, self.plant, setup, CsExperiment(0.0, stop, step, 0.01, order, master, plant_order),
-            intermediate=self.intermediate,
-        )
+        self.loop = CsLoop(self.ctrl, self.plant, setup, experiment, intermediate=self.intermediate, plan=plan)
 
     def close(self) -> None:
         self._pair.__exit__(None, None, None)

@@ -86,9 +86,9 @@ def test_an_fmi3_controller_takes_them_only_with_intermediate_update(tmp_path):
     assert setup.controller.provides_intermediate_update
     assert input_derivative_order(setup) == 1
     for master in Master:
-        controller, plant = intermediate_inputs(setup, 1, master)
+        controller, plant = intermediate_inputs(CouplingPlan.of(setup, 1), master)
         assert controller is not None and plant is None
-        assert intermediate_inputs(setup, 0, master) == (None, None)
+        assert intermediate_inputs(CouplingPlan.of(setup, 0), master) == (None, None)
 
 
 class _Bound:

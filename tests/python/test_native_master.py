@@ -33,9 +33,8 @@ from heli_cosim.cosim import (
     CsExperiment,
     Master,
     cosim_instances,
-    input_derivative_order,
+    cs_plan,
     intermediate_inputs,
-    plant_input_derivative_order,
 )
 from heli_cosim.errors import RunnerError
 from heli_cosim.fmi import Interface
@@ -170,16 +169,17 @@ class Traced:
 
 def _fly(setup, experiment, instrument=None):
     """One heli-cosim run on a fresh pair, `instrument(instances)` called before the loop."""
-    order = input_derivative_order(setup, experiment.input_derivatives)
-    plant_order = plant_input_derivative_order(setup, experiment.plant_input_derivatives, controller_order=order)
-    intermediate = intermediate_inputs(setup, order, experiment.master, plant_order)
+    plan = cs_plan(setup, experiment)
+    intermediate = intermediate_inputs(plan, experiment.master)
     pair = [Instance(setup.controller, Interface.CO_SIMULATION, intermediate=intermediate[0]),
             Instance(setup.plant, Interface.CO_SIMULATION, intermediate=intermediate[1])]
     try:
         instances = [i.instance for i in pair]
         tool = instrument(instances) if instrument is not None else None
         try:
-            names, data = cosim_instances(instances[0], instances[1], setup, experiment, intermediate=intermediate)
+            names, data = cosim_instances(
+                instances[0], instances[1], setup, experiment, intermediate=intermediate, plan=plan
+            )
             return tool, (names, data), None, [list(i.log.problems) for i in pair]
         except RunnerError as e:
             return tool, None, e, [list(i.log.problems) for i in pair]

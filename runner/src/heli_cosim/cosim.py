@@ -171,14 +171,20 @@ class CsExperiment:
     plant_input_derivatives: int | None = None
 
 
-def intermediate_inputs(
-    setup: Setup, order: int, master: Master = Master.NATIVE, plant_order: int = 0
-) -> Intermediates:
+def cs_plan(setup: Setup, experiment: CsExperiment) -> CouplingPlan:
+    """The coupling a Co-Simulation run of `experiment` flies: the inputs'
+    extrapolation orders worked out (`input_derivative_order`,
+    `plant_input_derivative_order`), planned once for the instances'
+    callbacks (`intermediate_inputs`) and the loop (`CsLoop`)."""
+    order = input_derivative_order(setup, experiment.input_derivatives)
+    plant_order = plant_input_derivative_order(setup, experiment.plant_input_derivatives, controller_order=order)
+    return CouplingPlan.of(setup, order, plant_order)
+
+
+def intermediate_inputs(plan: CouplingPlan, master: Master = Master.NATIVE) -> Intermediates:
     """What each FMI 3.0 instance must be instantiated with to get its inputs
-    extrapolated inside its steps by `master`: the controller's to `order`,
-    the plant's to `plant_order`; None for FMI 2.0 (input derivatives) and
-    order 0."""
-    plan = CouplingPlan.of(setup, order, plant_order)
+    extrapolated inside its steps by `master`, as `plan` transfers them;
+    None for FMI 2.0 (input derivatives) and order 0."""
     callbacks: list[IntermediateCallback | None] = []
     for target in (CONTROLLER, PLANT):
         transfer = plan.intermediate(target)
@@ -304,9 +310,10 @@ class CsLoop:
     `run` advances it by a number of steps, `finish` records the last point.
     (One piece of all the steps is `cosim_instances`; the benchmark
     interleaves two loops in short pieces.) The steps are the master's
-    (`experiment.master`): `NativeSteps` or `FmpySteps`, on the same plan;
-    `intermediate` is what an FMI 3.0 controller was instantiated with
-    (`intermediate_inputs` for the same master)."""
+    (`experiment.master`): `NativeSteps` or `FmpySteps`, on the same plan:
+    `plan`, `cs_plan(setup, experiment)` when not given; `intermediate` is
+    what the FMI 3.0 instances were instantiated with for it
+    (`intermediate_inputs` of that plan for the same master)."""
 
     def __init__(
         self,
@@ -316,18 +323,18 @@ class CsLoop:
         experiment: CsExperiment,
         progress: Progress | None = None,
         intermediate: Intermediates = (None, None),
+        plan: CouplingPlan | None = None,
     ):
         e = experiment
         self.grid = TimeGrid.make(e.start, e.stop, e.step, e.output_interval)
-        order = input_derivative_order(setup, e.input_derivatives)
-        plant_order = plant_input_derivative_order(
-            setup, e.plant_input_derivatives, controller_order=order
-        )
-        plan = CouplingPlan.of(setup, order, plant_order)
+        if plan is None:
+            plan = cs_plan(setup, e)
         if e.master is Master.NATIVE:
             from .native import NativeIntermediate, NativeSteps, module
 
             module()  # before initialising: a missing extension says so first
+        # the caller instantiated the pair: each target of an intermediate
+        # transfer must have this master's callback (a caller may forget it)
         for target, instance in ((CONTROLLER, ctrl), (PLANT, plant)):
             transfer = plan.intermediate(target)
             if transfer is None:
@@ -391,11 +398,12 @@ def cosim_instances(
     experiment: CsExperiment,
     progress: Progress | None = None,
     intermediate: Intermediates = (None, None),
+    plan: CouplingPlan | None = None,
 ) -> tuple[list[str], np.ndarray]:
     """Run the CS loop on two instantiated slaves (of either FMI version);
-    `experiment` and `intermediate` as `CsLoop` takes them."""
+    `experiment`, `intermediate` and `plan` as `CsLoop` takes them."""
     try:
-        loop = CsLoop(ctrl, plant, setup, experiment, progress, intermediate)
+        loop = CsLoop(ctrl, plant, setup, experiment, progress, intermediate, plan)
     except RunnerError:
         raise
     except Exception as e:
@@ -441,13 +449,12 @@ def run_cosim(
     if setup is None:
         setup = prepare(controller, plant, params)
     start, stop, step = experiment_times(setup, start_time, stop_time, step)
-    order = input_derivative_order(setup, input_derivatives)
-    plant_order = plant_input_derivative_order(setup, plant_input_derivatives, controller_order=order)
-    experiment = CsExperiment(start, stop, step, output_interval, order, master, plant_order)
-    intermediate = intermediate_inputs(setup, order, master, plant_order)
+    experiment = CsExperiment(start, stop, step, output_interval, input_derivatives, master, plant_input_derivatives)
+    plan = cs_plan(setup, experiment)
+    intermediate = intermediate_inputs(plan, master)
     with instance_pair(setup, Interface.CO_SIMULATION, logging_on, intermediate) as (ctrl, plant_fmu):
         with Progress(start, stop, enabled=progress) as bar:
-            return cosim_instances(ctrl, plant_fmu, setup, experiment, bar, intermediate)
+            return cosim_instances(ctrl, plant_fmu, setup, experiment, bar, intermediate, plan)
 
 
 def experiment_times(

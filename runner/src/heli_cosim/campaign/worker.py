@@ -24,6 +24,7 @@ import numpy as np
 
 from ..connections import Side, contract, load_side
 from ..cosim import CsExperiment, Master, cosim_instances, intermediate_inputs
+from ..coupling import CouplingPlan
 from ..errors import RunnerError
 from ..files import sha256_of
 from ..fmi import FmuInstance, Interface
@@ -169,11 +170,18 @@ class Pair:
     """The two instances a chunk flies, re-instantiated after a failed run."""
 
     def __init__(
-        self, controller: Side, plant: Side, interface: Interface, intermediate: Intermediates = (None, None)
+        self,
+        controller: Side,
+        plant: Side,
+        interface: Interface,
+        intermediate: Intermediates = (None, None),
+        plan: CouplingPlan | None = None,
     ):
         self.sides, self.interface = (controller, plant), interface
         #: the FMI 3.0 instances' inputs inside their steps, for every run
         self.intermediate = intermediate
+        #: the Co-Simulation runs' coupling, which the callbacks answer
+        self.plan = plan
         self.instances: tuple[Instance, Instance] | None = None
         self.used = False
 
@@ -231,8 +239,9 @@ def pair_for(controller: Side, plant: Side, e: Experiment, master: Master) -> Pa
         kept[1].discard()
     elif not _PAIRS:
         atexit.register(_free_pairs)
-    intermediate = intermediate_inputs(prepare(controller, plant), order, master, plant_order)
-    pair = Pair(controller, plant, e.interface, intermediate)
+    # the plan depends on the FMUs alone (their connections), not on a run's parameters
+    plan = CouplingPlan.of(prepare(controller, plant), order, plant_order)
+    pair = Pair(controller, plant, e.interface, intermediate_inputs(plan, master), plan)
     _PAIRS[thread] = (key, pair)
     return pair
 
@@ -244,13 +253,15 @@ def fly(
     e: Experiment,
     intermediate: Intermediates = (None, None),
     master: Master = Master.NATIVE,
+    plan: CouplingPlan | None = None,
 ) -> tuple[list[str], np.ndarray]:
-    """One run in the runner's loop of the experiment's interface, by `master`."""
+    """One run in the runner's loop of the experiment's interface, by
+    `master`; Co-Simulation on `plan` (as `cosim.CsLoop` takes it)."""
     if e.interface is Interface.CO_SIMULATION:
         cs = CsExperiment(
             e.start, e.stop, e.step, e.output_interval, e.input_derivatives, master, e.plant_input_derivatives
         )
-        return cosim_instances(ctrl, plant, setup, cs, intermediate=intermediate)
+        return cosim_instances(ctrl, plant, setup, cs, intermediate=intermediate, plan=plan)
     return me_instances(
         ctrl, plant, setup, e.start, e.stop, e.output_interval, e.rtol, e.atol, e.method, e.max_step, master=master
     )
@@ -300,7 +311,9 @@ def fly_one(
     try:
         pair_flown = ci, pi = pair.fresh()  # an FMU that cannot be instantiated breaks each run
         setup = prepare(controller, plant, run.specs())
-        names, data = fly(ci.instance, pi.instance, setup, chunk.experiment, pair.intermediate, chunk.master)
+        names, data = fly(
+            ci.instance, pi.instance, setup, chunk.experiment, pair.intermediate, chunk.master, pair.plan
+        )
     except RunnerError as e:
         status = BROKEN
         said = [f"{i.instance.role}: {i.log.last_problem()}" for i in pair_flown if i.log.last_problem()]
