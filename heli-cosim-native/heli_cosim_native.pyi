@@ -4,13 +4,13 @@ side is heli_cosim.native."""
 from typing import Any
 
 class CallError(Exception):
-    """args: (side or None, FMI function, status)."""
+    """args: (FMI function, status)."""
 
 class StepEnded(Exception):
     """args: (side, terminate, early_return, last_time, t, h)."""
 
 class CallbackError(Exception):
-    """args: (side, FMI function, status)."""
+    """args: (FMI function, status)."""
 
 FmuArg = tuple[int, int, dict[str, int]]
 LinkArg = tuple[int, int, list[int], list[int], list[int]]
@@ -26,7 +26,6 @@ class CsLoop:
         transfers: list[TransferArg],
         grid: tuple[float, float, int, int],
         table: Any,
-        offsets: tuple[int, int],
     ) -> None: ...
     def run(self, k_end: int) -> None: ...
     def finish(self) -> None: ...
@@ -41,6 +40,7 @@ class MeRhs:
     def __init__(self, fmus: list[FmuArg], links: list[LinkArg], states: tuple[int, int]) -> None: ...
     def evaluate(self, t: float, x: Any, dx: Any) -> None: ...
 
+def functions(version: int) -> tuple[str, ...]: ...
 def intermediate_update_address() -> int: ...
 def extrapolate(
     order: int, attitude: list[int] | None, t: float, base: list[float], rates: list[float], time: float

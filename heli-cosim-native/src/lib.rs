@@ -25,24 +25,26 @@ use pyo3::buffer::PyBuffer;
 use pyo3::create_exception;
 use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
+use pyo3::types::PyTuple;
 
 use coupling::{Delivery, Feedthrough, Link, Transfer};
 use cs_loop::{Grid, Loop, Stop, Table};
 use extrapolation::Extrapolation;
 use fmu::{CallFailed, Fmu};
+use intermediate::Answerer;
 
 create_exception!(
     heli_cosim_native,
     CallError,
     PyException,
-    "An FMI call returned a status above Warning: args (side, function, status)."
+    "An FMI call returned a status above Warning: args (function, status)."
 );
 create_exception!(heli_cosim_native, StepEnded, PyException, "An FMI 3.0 doStep asked to terminate or returned early: args (side, terminate, early_return, last_time, t, h).");
 create_exception!(
     heli_cosim_native,
     CallbackError,
     PyException,
-    "The FMU refused a set in its intermediate-update callback: args (side, function, status)."
+    "The FMU refused a set in its intermediate-update callback: args (function, status)."
 );
 
 /// One instance as Python passes it: (FMI version 2 or 3, the instance's
@@ -67,6 +69,12 @@ type TransferArg = (
     Option<(usize, Vec<u32>, Vec<u32>)>,
 );
 
+fn unsupported(version: u8) -> PyErr {
+    PyValueError::new_err(format!(
+        "FMI version {version}: the native master runs 2 and 3"
+    ))
+}
+
 fn fmus(args: Vec<FmuArg>) -> PyResult<[Fmu; 2]> {
     let made: Vec<Fmu> = args
         .into_iter()
@@ -74,11 +82,7 @@ fn fmus(args: Vec<FmuArg>) -> PyResult<[Fmu; 2]> {
             // SAFETY: the runner passes each instance's own handle and the
             // addresses of the functions fmpy loaded from its binary, and
             // keeps the instance alive and unfreed while this object lives.
-            unsafe { Fmu::new(version, component, &functions) }.ok_or_else(|| {
-                PyValueError::new_err(format!(
-                    "FMI version {version}: the native master runs 2 and 3"
-                ))
-            })
+            unsafe { Fmu::new(version, component, &functions) }.ok_or_else(|| unsupported(version))
         })
         .collect::<PyResult<_>>()?;
     made.try_into()
@@ -113,13 +117,11 @@ fn attitude(at: Option<Vec<usize>>, n: usize) -> PyResult<Option<[usize; 9]>> {
 
 fn stop_error(stop: Stop) -> PyErr {
     match stop {
-        Stop::Call { side, failed } => CallError::new_err((side, failed.function, failed.status)),
+        Stop::Call(failed) => CallError::new_err((failed.function, failed.status)),
         Stop::StepEnded { side, end, t, h } => {
             StepEnded::new_err((side, end.terminate, end.early_return, end.last_time, t, h))
         }
-        Stop::Callback { side, failed } => {
-            CallbackError::new_err((side, failed.function, failed.status))
-        }
+        Stop::Callback(failed) => CallbackError::new_err((failed.function, failed.status)),
     }
 }
 
@@ -135,14 +137,12 @@ struct CsLoop {
 #[pymethods]
 impl CsLoop {
     #[new]
-    #[allow(clippy::too_many_arguments)]
     fn new(
         fmus_: Vec<FmuArg>,
         links_: Vec<LinkArg>,
         transfers: Vec<TransferArg>,
         grid: (f64, f64, u64, u64),
         table: &Bound<'_, PyAny>,
-        offsets: (usize, usize),
     ) -> PyResult<CsLoop> {
         let fmus = fmus(fmus_)?;
         let links = links(links_)?;
@@ -209,7 +209,9 @@ impl CsLoop {
                         "one intermediate transfer to an FMI 3.0 instance",
                     ));
                 }
-                answerers[target] = Some(transfer.answerer(order, attitude(at, inputs.len())?));
+                let n = inputs.len();
+                let extrapolation = Extrapolation::new(n, order, attitude(at, n)?);
+                answerers[target] = Some(Answerer::new(inputs, extrapolation));
             }
             made.push(transfer);
         }
@@ -231,10 +233,9 @@ impl CsLoop {
                 .map(|l| l.all.len())
                 .sum::<usize>()
         });
-        let offsets = [offsets.0, offsets.1];
-        if (0..2).any(|s| offsets[s] < 1 || offsets[s] + widths[s] > columns)
-            || (n_steps / every + 1) as usize > shape[0]
-        {
+        // a row: t, the controller's outputs, the plant's
+        let offsets = [1, 1 + widths[0]];
+        if offsets[1] + widths[1] > columns || (n_steps / every + 1) as usize > shape[0] {
             return Err(PyValueError::new_err(
                 "the table has too few rows or columns for the grid and the outputs",
             ));
@@ -336,10 +337,19 @@ impl MeRhs {
         let (x, dx) = unsafe { (&*(px.as_ptr() as *const [f64]), &mut *pdx.as_ptr()) };
         self.inner
             .evaluate(t, x, dx)
-            .map_err(|CallFailed { function, status }| {
-                CallError::new_err((None::<usize>, function, status))
-            })
+            .map_err(|CallFailed { function, status }| CallError::new_err((function, status)))
     }
+}
+
+/// The names of the C functions the native master calls on an instance of
+/// FMI version `version` (2 or 3): those whose addresses `CsLoop` and `MeRhs`
+/// take.
+#[pyfunction]
+fn functions(py: Python<'_>, version: u8) -> PyResult<Bound<'_, PyTuple>> {
+    PyTuple::new(
+        py,
+        fmu::symbols(version).ok_or_else(|| unsupported(version))?,
+    )
 }
 
 /// The address of the native fmi3IntermediateUpdateCallback, for fmpy's
@@ -381,6 +391,7 @@ fn extrapolate(
 fn heli_cosim_native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<CsLoop>()?;
     m.add_class::<MeRhs>()?;
+    m.add_function(wrap_pyfunction!(functions, m)?)?;
     m.add_function(wrap_pyfunction!(intermediate_update_address, m)?)?;
     m.add_function(wrap_pyfunction!(extrapolate, m)?)?;
     m.add("CallError", m.py().get_type::<CallError>())?;

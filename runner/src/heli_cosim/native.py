@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .coupling import CONTROLLER, CouplingPlan
+from .coupling import CouplingPlan
 from .errors import RunnerError
 from .fmi import FmiVersion, FmuInstance
 from .fmpy_instance import step_ended
@@ -41,18 +41,27 @@ def module() -> ModuleType:
     return heli_cosim_native
 
 
+def _version(instance: FmuInstance) -> int:
+    return 2 if instance.version is FmiVersion.FMI2 else 3
+
+
+def functions(instance: FmuInstance) -> tuple[str, ...]:
+    """The C functions the native master calls on `instance` (the
+    extension's list for its FMI version)."""
+    return tuple(module().functions(_version(instance)))
+
+
 def _fmus(instances: Sequence[FmuInstance]) -> list[tuple[int, int, dict[str, int]]]:
     out = []
     for instance in instances:
-        functions = instance.c_functions()
-        if functions is None:
+        loaded = instance.c_functions(functions(instance))
+        if loaded is None:
             raise RunnerError(
                 f"the native master drives instances through the C functions fmpy loaded; the {instance.role} "
                 f"instance ({type(instance.fmu).__name__}) has none: fly the fmpy master",
                 about="master",
             )
-        version = 2 if instance.version is FmiVersion.FMI2 else 3
-        out.append((version, *functions))
+        out.append((_version(instance), *loaded))
     return out
 
 
@@ -76,13 +85,13 @@ def raised(e: Exception, instances: Sequence[FmuInstance]) -> Exception:
 
     native = module()
     if isinstance(e, native.CallError):
-        _, function, status = e.args
+        function, status = e.args
         return FMICallException(function=function, status=status)
     if isinstance(e, native.StepEnded):
         side, terminate, early_return, last_time, t, h = e.args
         return step_ended(instances[side].role, t, h, terminate, early_return, last_time) or e
     if isinstance(e, native.CallbackError):
-        _, function, status = e.args
+        function, status = e.args
         return callback_failed(FMICallException(function=function, status=status))
     return e
 
@@ -105,15 +114,8 @@ class NativeSteps:
         self, instances: Sequence[FmuInstance], plan: CouplingPlan, grid: tuple[float, float, int, int], rec: Recorder
     ):
         self.instances, self.rec = instances, rec
-        controller_outputs = next(k.outputs for k in plan.links if k.source == CONTROLLER)
-        offsets = (1, 1 + len(controller_outputs))  # a row: t, the controller's outputs, the plant's
         self._loop = module().CsLoop(
-            _fmus(instances),
-            _links(plan),
-            [_transfer(plan, t) for t in plan.transfers],
-            grid,
-            rec.data,
-            offsets,
+            _fmus(instances), _links(plan), [_transfer(plan, t) for t in plan.transfers], grid, rec.data
         )
 
     @property
